@@ -244,6 +244,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                         output_hash: Some("0".into()),
                         cache: CacheStatus::Miss,
                         seconds: 0.0,
+                        compute_s: None,
                         error: None,
                         files: vec![],
                     };

@@ -6,7 +6,9 @@
 //! recomputes to the same bytes stops the rerun wave ("backdating").
 //!
 //! An entry is two files in `<dir>/<k0k1>/`: `<key>.json` (the artifact
-//! bytes) and `<key>.meta.json` (type, length and blake3 of the bytes).
+//! bytes) and `<key>.meta.json` (type, length and blake3 of the bytes,
+//! and the seconds the node took to compute, which is *not* part of the key
+//! or of the artifact: a hit reports the original compute time).
 //! Both are written to a temp file and renamed into place, the artifact
 //! first and the metadata last, so a reader that finds the metadata finds
 //! a whole artifact; a mismatch of length or hash is reported as corrupt
@@ -34,6 +36,11 @@ pub struct EntryMeta {
     pub stage: String,
     /// Stage version that made it.
     pub version: String,
+    /// Seconds the stage took to compute the artifact when it was stored
+    /// (None for entries written before timing was recorded, or by a writer
+    /// that did not time it). Never part of the key or the artifact.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compute_s: Option<f64>,
 }
 
 /// What a lookup found.
@@ -105,44 +112,77 @@ impl Cache {
     }
     /// Look an entry up and verify it.
     pub fn get(&self, key: &str, type_name: &'static str) -> Lookup {
+        self.get_timed(key, type_name).0
+    }
+    /// Look an entry up and verify it; with a hit, the compute seconds its
+    /// metadata records (None for entries from before timing).
+    pub fn get_timed(&self, key: &str, type_name: &'static str) -> (Lookup, Option<f64>) {
+        match self.lookup(key, type_name) {
+            Ok((a, meta)) => (Lookup::Hit(a), meta.compute_s),
+            Err(l) => (l, None),
+        }
+    }
+    fn lookup(&self, key: &str, type_name: &'static str) -> Result<(Artifact, EntryMeta), Lookup> {
         let (data, meta_path) = self.paths(key);
         let meta_bytes = match std::fs::read(&meta_path) {
             Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Miss,
-            Err(e) => return Lookup::Corrupt(format!("cannot read {}: {e}", meta_path.display())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(Lookup::Miss),
+            Err(e) => {
+                return Err(Lookup::Corrupt(format!(
+                    "cannot read {}: {e}",
+                    meta_path.display()
+                )))
+            }
         };
         let meta: EntryMeta = match serde_json::from_slice(&meta_bytes) {
             Ok(m) => m,
             Err(e) => {
-                return Lookup::Corrupt(format!(
+                return Err(Lookup::Corrupt(format!(
                     "{} is not valid metadata: {e}",
                     meta_path.display()
-                ))
+                )))
             }
         };
         let bytes = match std::fs::read(&data) {
             Ok(b) => b,
-            Err(e) => return Lookup::Corrupt(format!("cannot read {}: {e}", data.display())),
+            Err(e) => {
+                return Err(Lookup::Corrupt(format!(
+                    "cannot read {}: {e}",
+                    data.display()
+                )))
+            }
         };
         if bytes.len() as u64 != meta.bytes {
-            return Lookup::Corrupt(format!(
+            return Err(Lookup::Corrupt(format!(
                 "{} holds {} bytes, its metadata says {}",
                 data.display(),
                 bytes.len(),
                 meta.bytes
-            ));
+            )));
         }
         let a = Artifact::from_bytes(type_name, bytes.into());
         if a.hash != meta.hash || meta.type_name != type_name {
-            return Lookup::Corrupt(format!(
+            return Err(Lookup::Corrupt(format!(
                 "{} does not match its recorded hash",
                 data.display()
-            ));
+            )));
         }
-        Lookup::Hit(a)
+        Ok((a, meta))
     }
     /// Store an artifact under a key (artifact first, metadata last, each atomically).
     pub fn put(&self, key: &str, a: &Artifact, stage: &str, version: &str) -> std::io::Result<()> {
+        self.put_timed(key, a, stage, version, None)
+    }
+    /// Store an artifact with the seconds it took to compute (kept in the
+    /// metadata only: the key and the artifact bytes do not depend on it).
+    pub fn put_timed(
+        &self,
+        key: &str,
+        a: &Artifact,
+        stage: &str,
+        version: &str,
+        compute_s: Option<f64>,
+    ) -> std::io::Result<()> {
         let (data, meta_path) = self.paths(key);
         let meta = EntryMeta {
             key: key.to_string(),
@@ -151,6 +191,7 @@ impl Cache {
             bytes: a.bytes.len() as u64,
             stage: stage.to_string(),
             version: version.to_string(),
+            compute_s: compute_s.filter(|s| s.is_finite() && *s >= 0.0),
         };
         write_atomic(&data, &a.bytes)?;
         write_atomic(
@@ -269,6 +310,38 @@ mod tests {
         rx.recv_timeout(Duration::from_secs(10))
             .expect("the second locker gets the lock once it is released");
         t.join().unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn compute_seconds_ride_in_the_metadata_only() {
+        let dir = std::env::temp_dir().join(format!("frostrock-cache-time-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let cache = Cache::new(&dir);
+        let a = Artifact::from_value("T", vec![3.0f64]).unwrap();
+        cache.put_timed("aa11", &a, "k", "1", Some(1.25)).unwrap();
+        cache.put("bb22", &a, "k", "1").unwrap();
+        let (hit, secs) = cache.get_timed("aa11", "T");
+        assert!(matches!(hit, Lookup::Hit(ref b) if b.hash == a.hash && b.bytes == a.bytes));
+        assert_eq!(secs, Some(1.25));
+        assert_eq!(cache.get_timed("bb22", "T").1, None);
+        // The artifact files are the same bytes whatever the timing.
+        let (d1, m1) = cache.paths("aa11");
+        let (d2, _) = cache.paths("bb22");
+        assert_eq!(std::fs::read(d1).unwrap(), std::fs::read(d2).unwrap());
+        // An entry written before timing existed (no `compute_s`) still reads.
+        let mut old: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&m1).unwrap()).unwrap();
+        old.as_object_mut().unwrap().remove("compute_s");
+        std::fs::write(&m1, serde_json::to_vec(&old).unwrap()).unwrap();
+        let (hit, secs) = cache.get_timed("aa11", "T");
+        assert!(matches!(hit, Lookup::Hit(_)));
+        assert_eq!(secs, None);
+        // A non-finite time is not stored.
+        cache
+            .put_timed("cc33", &a, "k", "1", Some(f64::NAN))
+            .unwrap();
+        assert_eq!(cache.meta("cc33").unwrap().compute_s, None);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

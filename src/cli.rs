@@ -204,6 +204,7 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
                             "cache": if r.status == Status::Hit { "hit" } else { "miss" },
                             "status": r.status.word(),
                             "seconds": r.seconds,
+                            "compute_s": r.compute_s,
                             "output": r.output.as_ref().map(|a| a.hash.clone()),
                             "error": r.error.as_ref().map(|e| e.to_string()),
                         })

@@ -53,8 +53,13 @@ pub struct NodeResult {
     pub key: Option<String>,
     /// How it ended.
     pub status: Status,
-    /// Wall time, s.
+    /// Wall time of this run's work on the node, s (a hit: the lookup).
     pub seconds: f64,
+    /// Seconds the stage took to compute the output: measured now on a
+    /// miss, the original compute time from the cache entry on a hit (None
+    /// when the entry predates timing, or the node failed or was skipped).
+    /// Not part of the cache key nor of the artifact.
+    pub compute_s: Option<f64>,
     /// Its output.
     pub output: Option<Artifact>,
     /// Its error.
@@ -160,6 +165,7 @@ pub fn execute_only(
                 key: None,
                 status: Status::NotSelected,
                 seconds: 0.0,
+                compute_s: None,
                 output: None,
                 error: None,
                 warnings: vec![],
@@ -194,6 +200,7 @@ pub fn execute_only(
                     key: None,
                     status: Status::Skipped(cause),
                     seconds: 0.0,
+                    compute_s: None,
                     output: None,
                     error: None,
                     warnings: vec![],
@@ -303,13 +310,14 @@ fn run_one(
     let mut lock = None;
     for attempt in 0..2 {
         if lookup {
-            match cache.get(key, inst.stage.output_type()) {
-                Lookup::Hit(a) => {
+            match cache.get_timed(key, inst.stage.output_type()) {
+                (Lookup::Hit(a), compute_s) => {
                     let r = NodeResult {
                         index: i,
                         key: Some(key.to_string()),
                         status: Status::Hit,
                         seconds: start.elapsed().as_secs_f64(),
+                        compute_s,
                         output: Some(a),
                         error: None,
                         warnings,
@@ -317,7 +325,7 @@ fn run_one(
                     obs.node_finished(inst, &r);
                     return r;
                 }
-                Lookup::Corrupt(why) if attempt == 0 => warnings.push(format!(
+                (Lookup::Corrupt(why), _) if attempt == 0 => warnings.push(format!(
                     "cache entry of {} is corrupt ({why}); recomputing",
                     inst.id
                 )),
@@ -367,6 +375,7 @@ fn run_one(
         files: &inst.files,
         memo: &memo,
     };
+    let compute_start = Instant::now();
     let computed = std::panic::catch_unwind(AssertUnwindSafe(|| {
         inst.stage.run(&inst.checked.canonical, &inputs, &ctx)
     }))
@@ -380,10 +389,17 @@ fn run_one(
             "stage panicked (a bug; please report it): {msg}"
         )))
     });
+    let compute_s = compute_start.elapsed().as_secs_f64();
     let r = match computed {
         Ok(a) => {
             if opts.use_cache {
-                if let Err(e) = cache.put(key, &a, inst.stage.kind(), inst.stage.version()) {
+                if let Err(e) = cache.put_timed(
+                    key,
+                    &a,
+                    inst.stage.kind(),
+                    inst.stage.version(),
+                    Some(compute_s),
+                ) {
                     warnings.push(format!(
                         "could not write the cache entry of {}: {e}",
                         inst.id
@@ -396,6 +412,7 @@ fn run_one(
                 key: Some(key.to_string()),
                 status: Status::Miss,
                 seconds: start.elapsed().as_secs_f64(),
+                compute_s: Some(compute_s),
                 output: Some(a),
                 error: None,
                 warnings,
@@ -406,6 +423,7 @@ fn run_one(
             key: Some(key.to_string()),
             status: Status::Failed,
             seconds: start.elapsed().as_secs_f64(),
+            compute_s: None,
             output: None,
             error: Some(e),
             warnings,

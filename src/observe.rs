@@ -72,6 +72,7 @@ impl<'a> LogObserver<'a> {
                 CacheStatus::Miss
             },
             seconds: r.seconds,
+            compute_s: r.compute_s,
             error: r.error.as_ref().map(|e| e.to_string()),
             files: inst
                 .files

@@ -88,6 +88,9 @@ fn summary(plan: &Plan, results: &[NodeResult]) -> Section {
                 inst.stage.kind().to_string(),
                 status,
                 format!("{:.3}", r.seconds),
+                r.compute_s
+                    .map(|c| format!("{c:.3}"))
+                    .unwrap_or_else(|| "–".into()),
                 r.output
                     .as_ref()
                     .map(|a| format!("`{}`", &a.hash[..16]))
@@ -98,9 +101,16 @@ fn summary(plan: &Plan, results: &[NodeResult]) -> Section {
     Section {
         heading: "Nodes".into(),
         blocks: vec![Block::Table(Table {
-            headers: ["node", "stage", "cache", "seconds", "output hash"]
-                .map(String::from)
-                .to_vec(),
+            headers: [
+                "node",
+                "stage",
+                "cache",
+                "seconds",
+                "compute (s)",
+                "output hash",
+            ]
+            .map(String::from)
+            .to_vec(),
             rows,
         })],
     }

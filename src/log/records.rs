@@ -84,6 +84,11 @@ pub struct NodeRecord {
     pub cache: CacheStatus,
     /// Wall time spent on the node, in s (finite, >= 0).
     pub seconds: f64,
+    /// Seconds the stage took to compute the output: this run's on a miss,
+    /// the original compute time kept in the cache entry on a hit (left out
+    /// of the JSON when unknown: a failure, or an entry from before timing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compute_s: Option<f64>,
     /// Error message when the node failed (field left out of the JSON
     /// otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]

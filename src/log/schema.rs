@@ -38,6 +38,7 @@ pub fn node_schema() -> Value {
             "output_hash": string,
             "cache": { "type": "string", "enum": ["hit", "miss"] },
             "seconds": { "type": "number", "minimum": 0 },
+            "compute_s": { "type": "number", "minimum": 0 },
             "error": string,
             "files": { "type": "array", "items": record(&["path", "hash"]) }
         }

@@ -66,6 +66,7 @@ pub fn node(id: &str, error: Option<&str>) -> NodeRecord {
         output_hash: error.is_none().then(|| "cd".repeat(32)),
         cache: CacheStatus::Miss,
         seconds: 0.125,
+        compute_s: Some(0.1),
         error: error.map(str::to_string),
         files: vec![FileRecord {
             path: "data/t1.csv".into(),
