@@ -37,3 +37,5 @@ pub use stages::freeze::{
 };
 pub use stages::pack::{pack, PackParams, RadiusPolicy};
 pub use stages::ucs::{ucs, UcsCurve, UcsParams, UcsResult};
+pub mod fractal;
+pub mod fragments;
