@@ -3,6 +3,7 @@
 //! (in [`sim`]) simulated impacts that produce the same record.
 #![warn(missing_docs)]
 
+pub mod rdif;
 pub mod record;
 pub mod signal;
 pub mod sim;
