@@ -8,12 +8,14 @@
 //! `E_a = E_i - E_r - E_t`, its share `η = E_a/E_i`.
 #![warn(missing_docs)]
 
+pub mod advise;
 mod balance;
 pub mod error;
 pub mod integral;
 pub mod params;
 mod trend;
 
+pub use advise::{advise, AdviseParams, BlastAdvice, DemandModel, StateAdvice, StateInput};
 pub use balance::{balance, EnergyBalance};
 pub use error::{EnergyError, ParamError};
 pub use integral::{cumulative_energy_j, wave_energy_j, IntegrationRule};
