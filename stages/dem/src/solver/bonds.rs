@@ -13,7 +13,7 @@
 //! A broken bond carries nothing; the linear contact of the pair remains.
 
 use super::contacts::{rotate_into_plane, PairOut};
-use super::par::{det_sum, Adjacency};
+use super::par::{det_sum, Adjacency, STEP_CHUNK};
 use crate::material::PairTable;
 use crate::particles::{PairKind, ParticleSet};
 use crate::vec3::Vec3;
@@ -157,6 +157,9 @@ pub struct BondSet {
     pub adjacency: Adjacency,
     /// Set by `compute` for bonds that broke in the last step.
     pub broke_now: Vec<bool>,
+    /// Strain energy of the bonds that broke in the last `compute`, J
+    /// (see [`super::dissipation`]).
+    pub broken_energy_j: f64,
 }
 
 impl BondSet {
@@ -172,6 +175,7 @@ impl BondSet {
             out: vec![PairOut::default(); n],
             adjacency: Adjacency::build(p.len(), &ends),
             broke_now: vec![false; n],
+            broken_energy_j: 0.0,
         };
         s.refresh_geometry(p, table);
         s
@@ -211,77 +215,44 @@ impl BondSet {
             .count()
     }
 
-    /// Advance every intact bond by one step `dt_s`; returns whether any broke.
+    /// Advance every intact bond by one step `dt_s`; returns whether any broke
+    /// and sets `broken_energy_j` to the strain energy of the bonds that broke
+    /// (see [`super::dissipation`]), summed over fixed chunks in order.
     pub fn compute(&mut self, p: &ParticleSet, table: &PairTable, dt_s: f64) -> bool {
         let beta = table.moment_contribution;
-        self.records
-            .par_iter_mut()
-            .zip(self.out.par_iter_mut())
-            .zip(self.geometry.par_iter())
-            .zip(self.broke_now.par_iter_mut())
-            .with_min_len(1024)
+        let parts: Vec<(bool, f64)> = self
+            .records
+            .par_chunks_mut(STEP_CHUNK)
+            .zip(self.out.par_chunks_mut(STEP_CHUNK))
+            .zip(self.geometry.par_chunks(STEP_CHUNK))
+            .zip(self.broke_now.par_chunks_mut(STEP_CHUNK))
             .map(|(((rec, out), g), broke)| {
-                *broke = false;
-                if rec.status != BondStatus::Intact {
-                    *out = PairOut::default();
-                    return false;
+                let mut any = false;
+                let mut energy = 0.0;
+                for (((rec, out), g), broke) in rec
+                    .iter_mut()
+                    .zip(out.iter_mut())
+                    .zip(g.iter())
+                    .zip(broke.iter_mut())
+                {
+                    *broke = false;
+                    if rec.status != BondStatus::Intact {
+                        continue;
+                    }
+                    if let Some(e) = bond_force(p, beta, dt_s, rec, out, g) {
+                        *broke = true;
+                        any = true;
+                        energy += e;
+                    }
                 }
-                let (i, j) = (rec.ends[0] as usize, rec.ends[1] as usize);
-                let d = p.position_m[j] - p.position_m[i];
-                let dist = d.norm();
-                let n = if dist > 0.0 {
-                    d * (1.0 / dist)
-                } else {
-                    Vec3::new(0.0, 0.0, 1.0)
-                };
-                let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
-                let gap = dist - ri - rj;
-                let ai = n * (ri + 0.5 * gap);
-                let aj = n * -(rj + 0.5 * gap);
-                let wi = p.angular_velocity_rad_per_s[i];
-                let wj = p.angular_velocity_rad_per_s[j];
-                let vrel =
-                    (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
-                let vn = vrel.dot(n);
-                let vs = vrel - n * vn;
-                let dth = (wj - wi) * dt_s;
-                let dth_n = dth.dot(n);
-                let dth_s = dth - n * dth_n;
-                rec.normal_force_n += g.kn_area * vn * dt_s;
-                rec.shear_force_n =
-                    rotate_into_plane(rec.shear_force_n, n) - vs * (g.ks_area * dt_s);
-                rec.twist_moment_n_m -= g.ks_polar * dth_n;
-                rec.bending_moment_n_m =
-                    rotate_into_plane(rec.bending_moment_n_m, n) - dth_s * g.kn_inertia;
-                let sigma_n = rec.normal_force_n * g.inv_area;
-                let sigma = sigma_n + beta * rec.bending_moment_n_m.norm() * g.r_over_i;
-                let tau = rec.shear_force_n.norm() * g.inv_area
-                    + beta * rec.twist_moment_n_m.abs() * g.r_over_j;
-                let tau_c = g.cohesion_pa - sigma_n * g.tan_phi;
-                let status = if sigma >= g.tensile_pa {
-                    BondStatus::BrokenTensile
-                } else if tau >= tau_c {
-                    BondStatus::BrokenShear
-                } else {
-                    BondStatus::Intact
-                };
-                if status != BondStatus::Intact {
-                    rec.status = status;
-                    *out = PairOut::default();
-                    *broke = true;
-                    return true;
-                }
-                // Force on the second particle: the tensile normal force pulls it back.
-                let f = n * -rec.normal_force_n + rec.shear_force_n;
-                let m = n * rec.twist_moment_n_m + rec.bending_moment_n_m;
-                *out = PairOut {
-                    force_n: f,
-                    torque_first: ai.cross(-f) - m,
-                    torque_second: aj.cross(f) + m,
-                };
-                false
+                (any, energy)
             })
-            .reduce(|| false, |a, b| a || b)
+            .collect();
+        let (any, energy) = parts
+            .iter()
+            .fold((false, 0.0), |(a, e), (b, f)| (a || *b, e + f));
+        self.broken_energy_j = energy;
+        any
     }
 
     /// Elastic energy of the intact bonds, J:
@@ -299,4 +270,77 @@ impl BondSet {
                 + r.bending_moment_n_m.norm2() / g.kn_inertia)
         })
     }
+}
+
+/// Advance one intact bond; on breaking, set its status, zero its output and
+/// return its strain energy at breaking (the bilinear mean of the spring
+/// state before and after the increment, Σ_c F_c⁻·F_c⁺/(2·k_c)), J.
+#[inline]
+fn bond_force(
+    p: &ParticleSet,
+    beta: f64,
+    dt_s: f64,
+    rec: &mut BondRecord,
+    out: &mut PairOut,
+    g: &BondGeometry,
+) -> Option<f64> {
+    let (i, j) = (rec.ends[0] as usize, rec.ends[1] as usize);
+    let d = p.position_m[j] - p.position_m[i];
+    let dist = d.norm();
+    let n = if dist > 0.0 {
+        d * (1.0 / dist)
+    } else {
+        Vec3::new(0.0, 0.0, 1.0)
+    };
+    let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
+    let gap = dist - ri - rj;
+    let ai = n * (ri + 0.5 * gap);
+    let aj = n * -(rj + 0.5 * gap);
+    let wi = p.angular_velocity_rad_per_s[i];
+    let wj = p.angular_velocity_rad_per_s[j];
+    let vrel = (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
+    let vn = vrel.dot(n);
+    let vs = vrel - n * vn;
+    let dth = (wj - wi) * dt_s;
+    let dth_n = dth.dot(n);
+    let dth_s = dth - n * dth_n;
+    let fn_old = rec.normal_force_n;
+    let fs_old = rotate_into_plane(rec.shear_force_n, n);
+    let mt_old = rec.twist_moment_n_m;
+    let mb_old = rotate_into_plane(rec.bending_moment_n_m, n);
+    rec.normal_force_n = fn_old + g.kn_area * vn * dt_s;
+    rec.shear_force_n = fs_old - vs * (g.ks_area * dt_s);
+    rec.twist_moment_n_m = mt_old - g.ks_polar * dth_n;
+    rec.bending_moment_n_m = mb_old - dth_s * g.kn_inertia;
+    let sigma_n = rec.normal_force_n * g.inv_area;
+    let sigma = sigma_n + beta * rec.bending_moment_n_m.norm() * g.r_over_i;
+    let tau =
+        rec.shear_force_n.norm() * g.inv_area + beta * rec.twist_moment_n_m.abs() * g.r_over_j;
+    let tau_c = g.cohesion_pa - sigma_n * g.tan_phi;
+    let status = if sigma >= g.tensile_pa {
+        BondStatus::BrokenTensile
+    } else if tau >= tau_c {
+        BondStatus::BrokenShear
+    } else {
+        BondStatus::Intact
+    };
+    if status != BondStatus::Intact {
+        rec.status = status;
+        *out = PairOut::default();
+        let e = 0.5
+            * (fn_old * rec.normal_force_n / g.kn_area
+                + fs_old.dot(rec.shear_force_n) / g.ks_area
+                + mt_old * rec.twist_moment_n_m / g.ks_polar
+                + mb_old.dot(rec.bending_moment_n_m) / g.kn_inertia);
+        return Some(e);
+    }
+    // Force on the second particle: the tensile normal force pulls it back.
+    let f = n * -rec.normal_force_n + rec.shear_force_n;
+    let m = n * rec.twist_moment_n_m + rec.bending_moment_n_m;
+    *out = PairOut {
+        force_n: f,
+        torque_first: ai.cross(-f) - m,
+        torque_second: aj.cross(f) + m,
+    };
+    None
 }

@@ -7,7 +7,7 @@
 //! F_s ← F_s − k_s·Δu_s, rotated into the current contact plane each step,
 //! and capped by Coulomb friction |F_s| ≤ μ·F_n.
 
-use super::par::Adjacency;
+use super::par::{Adjacency, STEP_CHUNK};
 use crate::material::PairTable;
 use crate::particles::{PairKind, ParticleSet};
 use crate::vec3::Vec3;
@@ -112,57 +112,34 @@ impl ContactSet {
             .collect();
     }
 
-    /// Compute every pair's force for time step `dt_s` (velocities at the half step).
-    pub fn compute(&mut self, p: &ParticleSet, dt_s: f64) {
+    /// Compute every pair's force for time step `dt_s` (velocities at the half
+    /// step); returns the energy dissipated by friction in the step, J
+    /// (see [`super::dissipation`]), summed over fixed chunks in order.
+    pub fn compute(&mut self, p: &ParticleSet, dt_s: f64) -> f64 {
         let pairs = &self.pairs;
-        self.out
-            .par_iter_mut()
-            .zip(self.shear_n.par_iter_mut())
-            .zip(self.normal_n.par_iter_mut())
-            .zip(self.coefficients.par_iter())
+        let parts: Vec<f64> = self
+            .out
+            .par_chunks_mut(STEP_CHUNK)
+            .zip(self.shear_n.par_chunks_mut(STEP_CHUNK))
+            .zip(self.normal_n.par_chunks_mut(STEP_CHUNK))
+            .zip(self.coefficients.par_chunks(STEP_CHUNK))
             .enumerate()
-            .with_min_len(1024)
-            .for_each(|(k, (((out, shear), fnorm), coef))| {
-                let [i, j] = pairs[k];
-                let (i, j) = (i as usize, j as usize);
-                let d = p.position_m[j] - p.position_m[i];
-                let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
-                let d2 = d.norm2();
-                if d2 >= (ri + rj) * (ri + rj) || d2 == 0.0 {
-                    if *fnorm != 0.0 || *shear != Vec3::ZERO {
-                        *out = PairOut::default();
-                        *shear = Vec3::ZERO;
-                        *fnorm = 0.0;
-                    }
-                    return;
+            .map(|(c, (((out, shear), fnorm), coef))| {
+                let base = c * STEP_CHUNK;
+                let mut loss = 0.0;
+                for (k, (((out, shear), fnorm), coef)) in out
+                    .iter_mut()
+                    .zip(shear.iter_mut())
+                    .zip(fnorm.iter_mut())
+                    .zip(coef.iter())
+                    .enumerate()
+                {
+                    loss += pair_force(p, pairs[base + k], coef, dt_s, out, shear, fnorm);
                 }
-                let dist = d2.sqrt();
-                let overlap = ri + rj - dist;
-                let n = d * (1.0 / dist);
-                let [kn, ks, mu] = *coef;
-                let fn_ = kn * overlap;
-                let ai = n * (ri - 0.5 * overlap);
-                let aj = n * -(rj - 0.5 * overlap);
-                let wi = p.angular_velocity_rad_per_s[i];
-                let wj = p.angular_velocity_rad_per_s[j];
-                let vrel =
-                    (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
-                let vs = vrel - n * vrel.dot(n);
-                let mut fs = rotate_into_plane(*shear, n) - vs * (ks * dt_s);
-                let cap = mu * fn_;
-                let m = fs.norm();
-                if m > cap {
-                    fs = if m > 0.0 { fs * (cap / m) } else { Vec3::ZERO };
-                }
-                *shear = fs;
-                *fnorm = fn_;
-                let f = n * fn_ + fs;
-                *out = PairOut {
-                    force_n: f,
-                    torque_first: ai.cross(-f),
-                    torque_second: aj.cross(f),
-                };
-            });
+                loss
+            })
+            .collect();
+        parts.iter().sum()
     }
 
     /// Elastic energy stored in the contacts, J: Σ k_n·δ²/2 + |F_s|²/(2·k_s).
@@ -181,4 +158,68 @@ impl ContactSet {
             0.5 * kn * overlap * overlap + 0.5 * self.shear_n[k].norm2() / ks
         })
     }
+}
+
+/// One pair's linear contact force; returns its friction loss of the step, J.
+#[inline]
+fn pair_force(
+    p: &ParticleSet,
+    [i, j]: [u32; 2],
+    coef: &[f64; 3],
+    dt_s: f64,
+    out: &mut PairOut,
+    shear: &mut Vec3,
+    fnorm: &mut f64,
+) -> f64 {
+    let (i, j) = (i as usize, j as usize);
+    let d = p.position_m[j] - p.position_m[i];
+    let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
+    let d2 = d.norm2();
+    let [kn, ks, mu] = *coef;
+    if d2 >= (ri + rj) * (ri + rj) || d2 == 0.0 {
+        let mut loss = 0.0;
+        if *fnorm != 0.0 || *shear != Vec3::ZERO {
+            // The opening contact drops its shear spring (booked as friction).
+            if ks > 0.0 {
+                loss = 0.5 * shear.norm2() / ks;
+            }
+            *out = PairOut::default();
+            *shear = Vec3::ZERO;
+            *fnorm = 0.0;
+        }
+        return loss;
+    }
+    let dist = d2.sqrt();
+    let overlap = ri + rj - dist;
+    let n = d * (1.0 / dist);
+    let fn_ = kn * overlap;
+    let ai = n * (ri - 0.5 * overlap);
+    let aj = n * -(rj - 0.5 * overlap);
+    let wi = p.angular_velocity_rad_per_s[i];
+    let wj = p.angular_velocity_rad_per_s[j];
+    let vrel = (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
+    let vs = vrel - n * vrel.dot(n);
+    let f_rot = rotate_into_plane(*shear, n);
+    let mut fs = f_rot - vs * (ks * dt_s);
+    let cap = mu * fn_;
+    let m2 = fs.norm2();
+    let mut loss = 0.0;
+    if m2 > cap * cap {
+        let m = m2.sqrt();
+        let fc = if m > 0.0 { fs * (cap / m) } else { Vec3::ZERO };
+        if ks > 0.0 {
+            // D = (F_rot + F_cap)·(F_trial − F_cap)/(2·k_s) (mean force × slip).
+            loss = (f_rot + fc).dot(fs - fc) / (2.0 * ks);
+        }
+        fs = fc;
+    }
+    *shear = fs;
+    *fnorm = fn_;
+    let f = n * fn_ + fs;
+    *out = PairOut {
+        force_n: f,
+        torque_first: ai.cross(-f),
+        torque_second: aj.cross(f),
+    };
+    loss
 }

@@ -8,7 +8,7 @@
 //! per component, α = 0.7 by default.
 
 use super::contacts::PairOut;
-use super::par::Adjacency;
+use super::par::{Adjacency, STEP_CHUNK};
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
@@ -57,6 +57,22 @@ pub struct IntegrateFlags {
     pub not_finite: bool,
     /// Some particle is outside the domain box.
     pub left_domain: bool,
+    /// Work of the translational damping force in the step, J.
+    pub damping_translational_j: f64,
+    /// Work of the rotational damping moment in the step, J.
+    pub damping_rotational_j: f64,
+}
+
+impl IntegrateFlags {
+    /// Combine two chunks' results (the caller folds chunks in index order).
+    fn join(self, b: IntegrateFlags) -> IntegrateFlags {
+        IntegrateFlags {
+            not_finite: self.not_finite || b.not_finite,
+            left_domain: self.left_domain || b.left_domain,
+            damping_translational_j: self.damping_translational_j + b.damping_translational_j,
+            damping_rotational_j: self.damping_rotational_j + b.damping_rotational_j,
+        }
+    }
 }
 
 /// Inputs of one integration step.
@@ -77,45 +93,62 @@ pub struct IntegrateInput<'a> {
     pub mass_scale: f64,
 }
 
-/// Advance all particles by one step; the force of the step is also returned in `force`.
+/// Advance all particles by one step; the force of the step is also returned
+/// in `force`. The damping work of the step is −Σ (F_d·(v⁻+v⁺)/2 +
+/// M_d·(ω⁻+ω⁺)/2)·Δt (see [`super::dissipation`]), summed in fixed chunks.
 pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) -> IntegrateFlags {
     let (lo, hi) = inp.domain;
     let dt = inp.dt_s;
     let alpha = inp.damping;
     let mass = &p.mass_kg;
     let rref = &p.reference_radius_m;
-    p.position_m
-        .par_iter_mut()
-        .zip(p.velocity_m_per_s.par_iter_mut())
-        .zip(p.angular_velocity_rad_per_s.par_iter_mut())
-        .zip(force.par_iter_mut())
+    let parts: Vec<IntegrateFlags> = p
+        .position_m
+        .par_chunks_mut(STEP_CHUNK)
+        .zip(p.velocity_m_per_s.par_chunks_mut(STEP_CHUNK))
+        .zip(p.angular_velocity_rad_per_s.par_chunks_mut(STEP_CHUNK))
+        .zip(force.par_chunks_mut(STEP_CHUNK))
         .enumerate()
-        .with_min_len(512)
-        .map(|(i, (((x, v), w), fout))| {
-            let mut f = inp.ext_force[i];
-            let mut t = Vec3::ZERO;
-            gather(inp.contacts.0, inp.contacts.1, i, &mut f, &mut t);
-            gather(inp.bonds.0, inp.bonds.1, i, &mut f, &mut t);
-            *fout = f;
-            let m = mass[i] * inp.mass_scale;
-            let inertia = 0.4 * m * rref[i] * rref[i];
-            let fd = damping(f, *v, alpha);
-            let td = damping(t, *w, alpha);
-            *v += (f + fd) * (dt / m);
-            *w += (t + td) * (dt / inertia);
-            *x += *v * dt;
-            let not_finite = !(x.is_finite() && v.is_finite() && w.is_finite());
-            let out =
-                x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z;
-            IntegrateFlags {
-                not_finite,
-                left_domain: out,
+        .map(|(c, (((xs, vs), ws), fs))| {
+            let mut acc = IntegrateFlags::default();
+            let base = c * STEP_CHUNK;
+            for (k, (((x, v), w), fout)) in xs
+                .iter_mut()
+                .zip(vs.iter_mut())
+                .zip(ws.iter_mut())
+                .zip(fs.iter_mut())
+                .enumerate()
+            {
+                let i = base + k;
+                let mut f = inp.ext_force[i];
+                let mut t = Vec3::ZERO;
+                gather(inp.contacts.0, inp.contacts.1, i, &mut f, &mut t);
+                gather(inp.bonds.0, inp.bonds.1, i, &mut f, &mut t);
+                *fout = f;
+                let m = mass[i] * inp.mass_scale;
+                let inertia = 0.4 * m * rref[i] * rref[i];
+                let fd = damping(f, *v, alpha);
+                let td = damping(t, *w, alpha);
+                let (v0, w0) = (*v, *w);
+                *v += (f + fd) * (dt / m);
+                *w += (t + td) * (dt / inertia);
+                *x += *v * dt;
+                acc.damping_translational_j -= fd.dot(v0 + *v) * (0.5 * dt);
+                acc.damping_rotational_j -= td.dot(w0 + *w) * (0.5 * dt);
+                acc.not_finite |= !(x.is_finite() && v.is_finite() && w.is_finite());
+                acc.left_domain |= x.x < lo.x
+                    || x.y < lo.y
+                    || x.z < lo.z
+                    || x.x > hi.x
+                    || x.y > hi.y
+                    || x.z > hi.z;
             }
+            acc
         })
-        .reduce(IntegrateFlags::default, |a, b| IntegrateFlags {
-            not_finite: a.not_finite || b.not_finite,
-            left_domain: a.left_domain || b.left_domain,
-        })
+        .collect();
+    parts
+        .into_iter()
+        .fold(IntegrateFlags::default(), IntegrateFlags::join)
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 
 pub mod bonds;
 pub mod contacts;
+pub mod dissipation;
 pub mod integrate;
 pub mod measure;
 pub mod neighbours;
@@ -17,12 +18,16 @@ pub mod stability;
 pub mod thermal;
 pub mod walls;
 
+#[cfg(test)]
+mod balance_tests;
+
 use crate::error::DemError;
 use crate::material::{MaterialParams, PairTable};
 use crate::particles::{PairKind, ParticleSet};
 use crate::vec3::Vec3;
 use bonds::{BondRecord, BondSet, BondStatus};
 use contacts::ContactSet;
+pub use dissipation::Dissipation;
 use neighbours::VerletList;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -188,8 +193,10 @@ pub struct Solver {
     pub cracks: Vec<Crack>,
     /// Per-phase wall-clock times.
     pub times: PhaseTimes,
-    /// Energy put into the system so far (initial + external work), J.
+    /// Energy put into the system so far (initial + wall work + booked
+    /// external changes), J; the same as `dissipation().input_j()`.
     pub energy_budget_j: f64,
+    dissipation: Dissipation,
     verlet: VerletList,
     force: Vec<Vec3>,
     ext_force: Vec<Vec3>,
@@ -237,10 +244,12 @@ impl Solver {
             cracks: Vec::new(),
             times: PhaseTimes::default(),
             energy_budget_j: 0.0,
+            dissipation: Dissipation::default(),
             stale: true,
         };
         s.rebuild()?;
         s.energy_budget_j = s.energy().total_j();
+        s.dissipation.initial_j = s.energy_budget_j;
         Ok(s)
     }
 
@@ -311,16 +320,19 @@ impl Solver {
         // first step x(t − Δt) is not part of the history the bonds and shear
         // springs were made from, so their increments start at zero.
         let dt_incr = if self.step == 0 { 0.0 } else { self.dt_s };
-        self.contacts.compute(&self.particles, dt_incr);
+        self.dissipation.friction_j += self.contacts.compute(&self.particles, dt_incr);
         let t2 = Instant::now();
         let broke = self.bonds.compute(&self.particles, &self.table, dt_incr);
         if broke {
+            self.dissipation.broken_bond_j += self.bonds.broken_energy_j;
             self.record_cracks();
         }
         let t3 = Instant::now();
         walls::apply_walls(&mut self.walls, &self.particles, &mut self.ext_force);
         for w in &mut self.walls {
-            self.energy_budget_j -= w.force_on_wall_n.dot(w.velocity_m_per_s) * self.dt_s;
+            let work = -w.force_on_wall_n.dot(w.velocity_m_per_s) * self.dt_s;
+            self.energy_budget_j += work;
+            self.dissipation.wall_work_j += work;
             w.advance(self.dt_s);
         }
         let t4 = Instant::now();
@@ -334,6 +346,8 @@ impl Solver {
             mass_scale: self.config.mass_scale,
         };
         let flags = integrate::integrate(&mut self.particles, &inp, &mut self.force);
+        self.dissipation.damping_translational_j += flags.damping_translational_j;
+        self.dissipation.damping_rotational_j += flags.damping_rotational_j;
         self.step += 1;
         self.time_s += self.dt_s;
         let res = stability::check(self, flags);
@@ -406,6 +420,13 @@ impl Solver {
         self.stale = true;
         let after = self.energy().total_j();
         self.energy_budget_j += after - before;
+        self.dissipation.external_j += after - before;
+    }
+
+    /// Cumulative energy put in and dissipated since the solver was built
+    /// (see [`dissipation`] for the definitions and the balance).
+    pub fn dissipation(&self) -> Dissipation {
+        self.dissipation
     }
 
     /// Recompute contact stiffnesses from the current radii (after changing

@@ -6,6 +6,10 @@ use rayon::prelude::*;
 /// Chunk length of every deterministic reduction (independent of thread count).
 pub const CHUNK: usize = 2048;
 
+/// Chunk length of the per-step force and integration passes (fixed, so the
+/// per-step loss sums they return are thread-count independent).
+pub const STEP_CHUNK: usize = 1024;
+
 /// Σ_{i<n} f(i), summed sequentially inside fixed chunks, chunks summed in order.
 pub fn det_sum<F: Fn(usize) -> f64 + Sync>(n: usize, f: F) -> f64 {
     let parts: Vec<f64> = (0..n.div_ceil(CHUNK))

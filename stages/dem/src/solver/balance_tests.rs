@@ -1,0 +1,270 @@
+//! Tests of the energy balance of [`super::dissipation`]: input (initial +
+//! wall work) equals stored (kinetic, rotational, contact, bond, wall) plus
+//! dissipated (friction, damping, broken bonds), for a bonded block crushed
+//! between platens and for frictional collisions.
+
+use super::bonds::BondRecord;
+use super::walls::{Wall, WallShape};
+use super::{Solver, SolverConfig};
+use crate::material::MaterialParams;
+use crate::particles::{ParticleSet, Phase};
+use crate::vec3::Vec3;
+
+/// Deterministic numbers in [0, 1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// An n³ cubic lattice (spacing `a`) of rock particles of radius 0.95-0.97 r,
+/// positions jittered by ±0.025 r so that the chains bend under load (with
+/// a = 2r no initial overlap, so the initial energy is only the given
+/// motion), every lattice neighbour bonded.
+fn jittered_block(n: usize, r: f64, a: f64, seed: u64) -> (ParticleSet, Vec<BondRecord>) {
+    let mut rng = Lcg(seed);
+    let mut p = ParticleSet::default();
+    let id = |i: usize, j: usize, k: usize| ((i * n + j) * n + k) as u32;
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let mut jit = || (rng.next() - 0.5) * 0.05 * r;
+                let x = Vec3::new(
+                    a * i as f64 + jit(),
+                    a * j as f64 + jit(),
+                    a * k as f64 + jit(),
+                );
+                let rad = r * (0.95 + 0.02 * rng.next());
+                p.push(x, rad, 2600.0, Phase::Rock, 293.15);
+            }
+        }
+    }
+    let mut bonds = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                if i + 1 < n {
+                    bonds.push(BondRecord::new(id(i, j, k), id(i + 1, j, k)));
+                }
+                if j + 1 < n {
+                    bonds.push(BondRecord::new(id(i, j, k), id(i, j + 1, k)));
+                }
+                if k + 1 < n {
+                    bonds.push(BondRecord::new(id(i, j, k), id(i, j, k + 1)));
+                }
+            }
+        }
+    }
+    (p, bonds)
+}
+
+/// Relative residual |input − stored − dissipated| / input.
+fn relative_residual(s: &Solver) -> f64 {
+    let d = s.dissipation();
+    d.residual_j(&s.energy()).abs() / d.input_j().abs().max(1e-300)
+}
+
+#[test]
+fn bonded_block_crushed_by_platens_closes_the_energy_balance() {
+    let r = 1e-3;
+    let (p, bonds) = jittered_block(6, r, 2.0 * r, 3);
+    let (mut zlo, mut zhi) = (f64::MAX, f64::MIN);
+    for (x, rad) in p.position_m.iter().zip(&p.radius_m) {
+        zlo = zlo.min(x.z - rad);
+        zhi = zhi.max(x.z + rad);
+    }
+    let walls = vec![
+        Wall::new(
+            WallShape::Plane {
+                point_m: Vec3::new(0.0, 0.0, zlo),
+                normal: Vec3::new(0.0, 0.0, 1.0),
+            },
+            9e9,
+        ),
+        Wall::new(
+            WallShape::Plane {
+                point_m: Vec3::new(0.0, 0.0, zhi),
+                normal: Vec3::new(0.0, 0.0, -1.0),
+            },
+            9e9,
+        ),
+    ];
+    let mut m = MaterialParams::default();
+    m.rock_rock.bond_tensile_strength_mpa = 15.0;
+    m.rock_rock.bond_cohesion_mpa = 15.0;
+    let mut cfg = SolverConfig::for_particles(&p);
+    cfg.damping = 0.7;
+    cfg.time_step_safety = 0.5;
+    let mut s = Solver::new(p, bonds, walls, m, 0.0, cfg).unwrap();
+    // Platens close at 2 × 0.2 m/s: about 2.3 % axial strain over the run.
+    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.2);
+    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.2);
+    let n0 = s.bonds.intact();
+    let mut worst: f64 = 0.0;
+    for k in 0..8000 {
+        s.step().unwrap();
+        if k % 250 == 249 {
+            worst = worst.max(relative_residual(&s));
+        }
+    }
+    let d = s.dissipation();
+    let e = s.energy();
+    let broken = n0 - s.bonds.intact();
+    assert!(
+        broken > 20 && s.bonds.intact() > 0,
+        "{broken} of {n0} bonds broke"
+    );
+    assert!(d.wall_work_j > 0.0 && d.friction_j > 0.0 && d.damping_j() > 0.0);
+    assert!(d.broken_bond_j > 0.0);
+    let end = relative_residual(&s);
+    eprintln!("crush: worst relative residual {worst:.3e}, at the end {end:.3e}, broken {broken}/{n0}, {d:?}");
+    // NOTE: the residual is the O(Δt) error of the incremental springs (each
+    // step's increment uses the new geometry, the work the old one), of
+    // contact onsets inside a step and of the half-step kinetic energy; it is
+    // largest early (onsets at the platens dominate a small input: 1.7e-3
+    // measured) and 1.2e-4 of the input at the end.
+    assert!(
+        worst < 3e-3,
+        "worst relative residual {worst:.3e}: {d:?} {e:?}"
+    );
+    assert!(end < 5e-4, "final relative residual {end:.3e}: {d:?} {e:?}");
+    // Each dissipation term is several times the residual: leaving out any
+    // of them would fail the test.
+    let res = d.residual_j(&e).abs();
+    assert!(d.friction_j > 4.0 * res, "{d:?}");
+    assert!(d.broken_bond_j > 4.0 * res, "{d:?}");
+    assert!(d.damping_rotational_j > 4.0 * res, "{d:?}");
+}
+
+#[test]
+fn oblique_frictional_collision_closes_the_energy_balance() {
+    // Two spheres hit off-centre with spin and slide at the contact; no damping.
+    let r = 1e-3;
+    let mut p = ParticleSet::default();
+    p.push(Vec3::new(0.0, 0.0, 0.0), r, 2600.0, Phase::Rock, 293.15);
+    p.push(
+        Vec3::new(2.2 * r, 1.0 * r, 0.0),
+        0.8 * r,
+        2600.0,
+        Phase::Rock,
+        293.15,
+    );
+    p.velocity_m_per_s[1] = Vec3::new(-1.0, -0.1, 0.05);
+    p.angular_velocity_rad_per_s[0] = Vec3::new(0.0, 0.0, 3000.0);
+    let mut cfg = SolverConfig::for_particles(&p);
+    cfg.damping = 0.0;
+    cfg.time_step_safety = 0.1;
+    let mut s = Solver::new(
+        p,
+        Vec::new(),
+        Vec::new(),
+        MaterialParams::default(),
+        0.0,
+        cfg,
+    )
+    .unwrap();
+    let e0 = s.energy().total_j();
+    let mut touched = false;
+    for _ in 0..20_000 {
+        s.step().unwrap();
+        touched |= s.contact_count() > 0;
+    }
+    assert!(
+        touched && s.contact_count() == 0,
+        "the spheres must meet and part"
+    );
+    let d = s.dissipation();
+    assert_eq!(d.damping_j(), 0.0);
+    assert!(d.friction_j > 0.05 * e0, "friction must dissipate: {d:?}");
+    let res = relative_residual(&s);
+    eprintln!("collision: relative residual {res:.3e}, {d:?}");
+    assert!(res < 1e-3, "relative residual {res:.3e}: {d:?}");
+}
+
+#[test]
+fn damped_frictional_gas_closes_the_energy_balance() {
+    // 125 spheres with random velocities and spins collide in free space with
+    // damping and friction; balance checked all along the run.
+    let r = 1e-3;
+    let mut rng = Lcg(11);
+    let mut p = ParticleSet::default();
+    for i in 0..5 {
+        for j in 0..5 {
+            for k in 0..5 {
+                let x = Vec3::new(i as f64, j as f64, k as f64) * (2.05 * r);
+                p.push(x, r * (0.8 + 0.2 * rng.next()), 2600.0, Phase::Rock, 293.15);
+            }
+        }
+    }
+    for i in 0..p.len() {
+        let mut u = || rng.next() - 0.5;
+        p.velocity_m_per_s[i] = Vec3::new(u(), u(), u()) * 0.5;
+        p.angular_velocity_rad_per_s[i] = Vec3::new(u(), u(), u()) * 500.0;
+    }
+    let mut cfg = SolverConfig::for_particles(&p);
+    cfg.damping = 0.3;
+    cfg.time_step_safety = 0.2;
+    let mut s = Solver::new(
+        p,
+        Vec::new(),
+        Vec::new(),
+        MaterialParams::default(),
+        0.0,
+        cfg,
+    )
+    .unwrap();
+    let mut worst: f64 = 0.0;
+    for k in 0..10_000 {
+        s.step().unwrap();
+        if k % 500 == 499 {
+            worst = worst.max(relative_residual(&s));
+        }
+    }
+    let d = s.dissipation();
+    assert!(d.friction_j > 0.0 && d.damping_j() > 0.0, "{d:?}");
+    eprintln!("gas: worst relative residual {worst:.3e}, {d:?}");
+    assert!(worst < 2e-3, "worst relative residual {worst:.3e}: {d:?}");
+}
+
+#[test]
+fn dissipation_is_bit_identical_at_1_2_and_4_threads() {
+    let run = |t: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .unwrap()
+            .install(|| {
+                let (mut p, bonds) = jittered_block(12, 1e-3, 1.9e-3, 5);
+                let mut rng = Lcg(9);
+                for v in p.velocity_m_per_s.iter_mut() {
+                    *v = Vec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5) * 3.0;
+                }
+                let mut m = MaterialParams::default();
+                m.rock_rock.bond_tensile_strength_mpa = 5.0;
+                m.rock_rock.bond_cohesion_mpa = 5.0;
+                let mut cfg = SolverConfig::for_particles(&p);
+                cfg.damping = 0.7;
+                let mut s = Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap();
+                for _ in 0..300 {
+                    s.step().unwrap();
+                }
+                let d = s.dissipation();
+                assert!(d.broken_bond_j > 0.0 && d.friction_j > 0.0);
+                [
+                    d.friction_j,
+                    d.damping_translational_j,
+                    d.damping_rotational_j,
+                    d.broken_bond_j,
+                ]
+                .map(f64::to_bits)
+            })
+    };
+    let a = run(1);
+    assert_eq!(a, run(2));
+    assert_eq!(a, run(4));
+}
