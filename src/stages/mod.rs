@@ -6,10 +6,12 @@ use std::sync::Arc;
 use crate::report::Block;
 use crate::stage::{Adapter, Stage};
 
+pub mod blast;
 pub mod dem;
 pub mod energy;
 pub mod pore;
 pub mod shpb;
+pub mod study;
 #[cfg(test)]
 pub mod testkit;
 
@@ -36,6 +38,8 @@ impl Registry {
             Arc::new(Adapter::<dem::Freeze>::default()),
             Arc::new(Adapter::<dem::Ucs>::default()),
             Arc::new(Adapter::<dem::Calibrate>::default()),
+            Arc::new(Adapter::<study::Rdif>::default()),
+            Arc::new(Adapter::<blast::Advise>::default()),
         ];
         Registry { stages }
     }
