@@ -25,6 +25,7 @@ pub(super) struct FinishInfo {
     pub(super) d_tr: f64,
     pub(super) resolution: ResolutionReport,
     pub(super) notes: Vec<String>,
+    pub(super) outcome: Option<super::outcome::SpecimenOutcome>,
 }
 
 /// Sample the run onto the recorder and assemble the report.
@@ -129,5 +130,6 @@ pub(super) fn finish(
         final_damage: out.max_damage,
         resolution: info.resolution,
         notes: info.notes,
+        specimen_outcome: info.outcome,
     })
 }

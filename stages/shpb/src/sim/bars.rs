@@ -85,6 +85,8 @@ pub struct RunOutput {
     pub contact_force_n: Vec<f64>,
     /// Largest damage in the specimen at the end.
     pub max_damage: f64,
+    /// Why the specimen stopped the loop early (see [`Specimen::error`]).
+    pub specimen_error: Option<String>,
 }
 
 /// Advance the whole bar system `setup.steps` steps.
@@ -121,6 +123,19 @@ pub fn run(setup: &RunSetup, end: &mut ImpactEnd, specimen: &mut dyn Specimen) -
         };
         let b = at(&tr.left, s - nt, 0.0);
         let f = specimen.step(a, b);
+        if let Some(e) = specimen.error() {
+            return RunOutput {
+                incident: inc,
+                transmission: tr,
+                faces,
+                contact_force_n: contact,
+                max_damage: specimen.max_damage(),
+                specimen_error: Some(format!(
+                    "at step {step} (t = {:.2} µs): {e}",
+                    step as f64 * setup.dt_s * 1e6
+                )),
+            };
+        }
         inc.left.push(f.n1 - a);
         tr.right.push(f.n2 - b);
         faces.push(f);
@@ -133,5 +148,6 @@ pub fn run(setup: &RunSetup, end: &mut ImpactEnd, specimen: &mut dyn Specimen) -
         faces,
         contact_force_n: contact,
         max_damage: specimen.max_damage(),
+        specimen_error: None,
     }
 }

@@ -52,4 +52,8 @@ pub enum ImpactError {
     /// never returned silently as NaN.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// An externally supplied specimen model failed (could not be built, or
+    /// stopped during the run); the message names the parameter to change.
+    #[error("specimen model failed: {0}")]
+    Specimen(String),
 }

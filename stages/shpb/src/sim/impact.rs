@@ -70,8 +70,44 @@ fn grid_bar(p: &RodParams, dt: f64, key: &str, notes: &mut Vec<String>) -> GridB
     }
 }
 
-/// Simulate one SHPB impact.
+/// A caller-supplied specimen factory: given the bars' impedances and step,
+/// build the specimen model (called once, or twice with dispersion).
+pub type SpecimenFactory<'a> = dyn FnMut(Coupling) -> Result<Box<dyn Specimen>, String> + 'a;
+
+/// Simulate one SHPB impact with a built-in specimen model (`elastic`,
+/// `lumped`, `wave`); `dem` needs [`impact_with`].
 pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
+    simulate(params, None)
+}
+
+/// Simulate one SHPB impact with a specimen model supplied by the caller
+/// (`specimen_model = "dem"`): `make` builds it from the [`Coupling`]. The
+/// params' specimen table still sets what the bar side needs of the specimen
+/// (length and diameter for the true strain and stress, density and modulus
+/// for the record length): the caller sets it from its model. The model's
+/// [`Specimen::outcome`] lands in [`ImpactReport::specimen_outcome`]; a
+/// model that reports [`Specimen::error`] stops the run with
+/// [`ImpactError::Specimen`].
+pub fn impact_with(
+    params: &ImpactParams,
+    make: &mut SpecimenFactory,
+) -> Result<ImpactReport, ImpactError> {
+    if params.specimen_model != SpecimenModel::Dem {
+        return Err(ImpactError::Param(ParamError::new(
+            "specimen_model",
+            format!(
+                "a caller-supplied specimen runs with specimen_model = \"dem\", got \"{}\"",
+                params.specimen_model.name()
+            ),
+        )));
+    }
+    simulate(params, Some(make))
+}
+
+fn simulate(
+    params: &ImpactParams,
+    mut external: Option<&mut SpecimenFactory>,
+) -> Result<ImpactReport, ImpactError> {
     params.validate()?;
     let mut notes = Vec::new();
     let striker = params.striker.props();
@@ -170,7 +206,7 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
         z2: tr.line.impedance_kg_s,
         dt_s: dt,
     };
-    let build = || -> Result<BuiltSpecimen, ImpactError> {
+    let mut build = || -> Result<BuiltSpecimen, ImpactError> {
         let mut n = Vec::new();
         let area = sp.area_m2();
         Ok(match params.specimen_model {
@@ -262,6 +298,29 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
                 ));
                 (Box::new(w), "wave".into(), cells, sub, n)
             }
+            SpecimenModel::Dem => {
+                let make = external.as_mut().ok_or_else(|| {
+                    ImpactError::Param(ParamError::new(
+                        "specimen_model",
+                        "\"dem\" runs a DEM specimen supplied by the caller: in a pipeline connect the \
+                         `dem_specimen` input of shpb.impact (a dem.pack or dem.freeze node); in Rust call \
+                         sim::impact_with",
+                    ))
+                })?;
+                let spec = make(coupling).map_err(ImpactError::Specimen)?;
+                n.push(format!(
+                    "dem specimen: supplied by the caller, {:.2} mm long, Φ{:.2} mm, bulk density {:.0} kg/m³ \
+                     (from the DEM specimen; they replace the specimen table's geometry)",
+                    sp.length_mm, sp.diameter_mm, sp.density_kg_m3
+                ));
+                if params.dispersion {
+                    n.push(
+                        "dem specimen with dispersion: the DEM runs twice (one pass per bar path)"
+                            .into(),
+                    );
+                }
+                (spec, "dem".into(), 0, 1, n)
+            }
         })
     };
     let new_end = || match &params.pulse_shaper {
@@ -281,9 +340,12 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
     notes.append(&mut model_notes);
     let mut end = new_end();
     let first = run(&setup, &mut end, specimen.as_mut());
+    if let Some(e) = &first.specimen_error {
+        return Err(ImpactError::Specimen(e.clone()));
+    }
     let d_in = inc.gauge.to_specimen as f64 * inc.props.wave_speed_m_s() * dt;
     let d_tr = tr.gauge.to_specimen as f64 * tr.props.wave_speed_m_s() * dt;
-    let (out, eps_i, eps_t): (RunOutput, Vec<f64>, Vec<f64>) = if params.dispersion {
+    let (out, eps_i, eps_t, outcome): (RunOutput, Vec<f64>, Vec<f64>, _) = if params.dispersion {
         let dinc = DispersiveBar {
             props: &inc.props,
             table: PhaseVelocityTable::new(inc.props.poisson_ratio),
@@ -307,6 +369,10 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
             &mut end,
             spec2.as_mut(),
         );
+        if let Some(e) = &second.specimen_error {
+            return Err(ImpactError::Specimen(e.clone()));
+        }
+        let outcome = spec2.outcome();
         let eps_i = incident_channel(&first, &second, &dinc);
         let eps_t = transmission_channel(&second, &dtr);
         notes.push(format!(
@@ -317,12 +383,12 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
             d_in * 1e3,
             d_tr * 1e3
         ));
-        (second, eps_i, eps_t)
+        (second, eps_i, eps_t, outcome)
     } else {
         notes.push("no dispersion: bars are exact 1D waveguides".into());
         let eps_i = incident_gauge(&first, inc.gauge, &inc.props);
         let eps_t = transmission_gauge(&first, tr.gauge, &tr.props);
-        (first, eps_i, eps_t)
+        (first, eps_i, eps_t, specimen.outcome())
     };
     if let (Some(s), ImpactEnd::Shaped(shaper)) = (&params.pulse_shaper, &end) {
         notes.push(format!(
@@ -366,6 +432,7 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
                 specimen_substeps: substeps,
             },
             notes,
+            outcome,
         },
     )
 }

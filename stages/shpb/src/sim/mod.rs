@@ -1,6 +1,6 @@
 //! Impact simulation (`shpb.impact`): gas gun, striker, incident and
 //! transmission bars as exact delay lines, an optional pulse shaper, and a
-//! specimen model (`elastic`, `lumped`, `wave`), producing the same
+//! specimen model (`elastic`, `lumped`, `wave`, or a caller-supplied `dem`), producing the same
 //! [`crate::BarRecord`] as a lab recorder plus the ground truth at the
 //! specimen faces.
 //!
@@ -16,6 +16,7 @@ pub mod error;
 pub mod gun;
 mod impact;
 pub mod law;
+pub mod outcome;
 pub mod params;
 mod recorder;
 pub mod report;
@@ -25,9 +26,11 @@ pub mod specimen;
 
 pub use components::{Expansion, GunParams, RecorderParams, RodParams, ShaperParams, SolverParams};
 pub use error::{ImpactError, ParamError};
-pub use impact::impact;
-pub use params::{ImpactParams, SpecimenModel, SpecimenParams};
+pub use impact::{impact, impact_with, SpecimenFactory};
+pub use outcome::{EnergySplit, FractalSummary, FragmentRow, FragmentSummary, SpecimenOutcome};
+pub use params::{DemParams, ImpactParams, SpecimenModel, SpecimenParams};
 pub use report::{GunReport, ImpactReport, ResolutionReport};
+pub use specimen::{Coupling, Faces, Specimen};
 
 #[cfg(test)]
 mod tests;

@@ -41,6 +41,9 @@ pub enum SpecimenModel {
     Lumped,
     /// 1D finite-volume specimen with the damage law: stress waves inside it.
     Wave,
+    /// A bonded-particle (DEM) specimen supplied by the caller (in a pipeline,
+    /// the `dem_specimen` input of `shpb.impact`): see [`super::impact_with`].
+    Dem,
 }
 
 impl SpecimenModel {
@@ -50,6 +53,7 @@ impl SpecimenModel {
             SpecimenModel::Elastic => "elastic",
             SpecimenModel::Lumped => "lumped",
             SpecimenModel::Wave => "wave",
+            SpecimenModel::Dem => "dem",
         }
     }
 }
@@ -161,6 +165,66 @@ impl SpecimenParams {
     }
 }
 
+/// Default local damping of the DEM specimen in the bar (none: damping would
+/// attenuate the pulses the bars measure; the rock's own losses are bond
+/// breakage and friction).
+pub const DEFAULT_DEM_DAMPING: f64 = 0.0;
+/// Default safety factor on the DEM critical time step.
+pub const DEFAULT_DEM_TIME_STEP_SAFETY: f64 = 0.8;
+/// Default largest DEM substeps per bar step.
+pub const DEFAULT_DEM_MAX_SUBSTEPS: u64 = 1000;
+/// Default unbalanced-force ratio of the DEM relaxation before the impact.
+pub const DEFAULT_DEM_RELAX_RATIO: f64 = 1e-3;
+/// Default largest DEM relaxation steps before the impact.
+pub const DEFAULT_DEM_RELAX_STEPS: u64 = 5000;
+
+/// Knobs of the `dem` specimen model (the DEM crate's bar-coupling params,
+/// mirrored here as plain numbers: this crate does not depend on the DEM).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct DemParams {
+    /// Local damping α during the impact; [0, 0.99], default [`DEFAULT_DEM_DAMPING`].
+    #[schemars(range(min = 0.0, max = 0.99))]
+    pub damping: f64,
+    /// Fraction of the critical DEM time step used; [0.01, 1], default [`DEFAULT_DEM_TIME_STEP_SAFETY`].
+    #[schemars(range(min = 0.01, max = 1.0))]
+    pub time_step_safety: f64,
+    /// Largest DEM substeps per bar step; [1, 1e6], default [`DEFAULT_DEM_MAX_SUBSTEPS`].
+    #[schemars(range(min = 1, max = 1000000))]
+    pub max_substeps: u64,
+    /// Unbalanced-force ratio ending the relaxation before the impact; [1e-8, 0.5],
+    /// default [`DEFAULT_DEM_RELAX_RATIO`].
+    #[schemars(range(min = 1e-8, max = 0.5))]
+    pub relax_ratio: f64,
+    /// Largest relaxation steps before the impact; [0, 1e7], default [`DEFAULT_DEM_RELAX_STEPS`].
+    #[schemars(range(min = 0, max = 10000000))]
+    pub relax_steps: u64,
+}
+
+impl Default for DemParams {
+    fn default() -> Self {
+        DemParams {
+            damping: DEFAULT_DEM_DAMPING,
+            time_step_safety: DEFAULT_DEM_TIME_STEP_SAFETY,
+            max_substeps: DEFAULT_DEM_MAX_SUBSTEPS,
+            relax_ratio: DEFAULT_DEM_RELAX_RATIO,
+            relax_steps: DEFAULT_DEM_RELAX_STEPS,
+        }
+    }
+}
+
+impl DemParams {
+    /// Check every range.
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        let f = |k: &str| format!("{prefix}.{k}");
+        check_range(&f("damping"), self.damping, 0.0, 0.99)?;
+        check_range(&f("time_step_safety"), self.time_step_safety, 0.01, 1.0)?;
+        check_range(&f("max_substeps"), self.max_substeps as f64, 1.0, 1e6)?;
+        check_range(&f("relax_ratio"), self.relax_ratio, 1e-8, 0.5)?;
+        check_range(&f("relax_steps"), self.relax_steps as f64, 0.0, 1e7)
+    }
+}
+
 /// Parameters of the `shpb.impact` stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
@@ -182,7 +246,8 @@ pub struct ImpactParams {
     pub transmission_bar: RodParams,
     /// The specimen; default the study's Φ25 × 50 mm frozen saturated sandstone.
     pub specimen: SpecimenParams,
-    /// Specimen model: `elastic`, `lumped` (default) or `wave`.
+    /// Specimen model: `elastic`, `lumped` (default), `wave` or `dem` (a DEM
+    /// specimen supplied by the caller; see [`super::impact_with`]).
     pub specimen_model: SpecimenModel,
     /// Pulse shaper between striker and incident bar; default `None` (no shaper).
     pub pulse_shaper: Option<ShaperParams>,
@@ -192,6 +257,10 @@ pub struct ImpactParams {
     pub recorder: RecorderParams,
     /// Numerical resolution.
     pub solver: SolverParams,
+    /// Knobs of the `dem` specimen model; default `None` (the DEM defaults).
+    /// Not serialised when absent, so the params of other models keep their form.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dem: Option<DemParams>,
 }
 
 impl Default for ImpactParams {
@@ -209,6 +278,7 @@ impl Default for ImpactParams {
             dispersion: false,
             recorder: RecorderParams::default(),
             solver: SolverParams::default(),
+            dem: None,
         }
     }
 }
@@ -268,6 +338,9 @@ impl ImpactParams {
             check_range("recorder.duration_us", d, 1.0, 1e5)?;
         }
         check_range("solver.time_step_ns", self.solver.time_step_ns, 1.0, 1e4)?;
+        if let Some(d) = &self.dem {
+            d.validate("dem")?;
+        }
         if self.solver.specimen_cells > 2000 {
             return Err(ParamError::new(
                 "solver.specimen_cells",

@@ -63,4 +63,9 @@ pub struct ImpactReport {
     pub resolution: ResolutionReport,
     /// What the model assumed and where the result and physics part.
     pub notes: Vec<String>,
+    /// What a caller-supplied specimen model (`dem`) reported: fragments,
+    /// crack fractal dimension, energy by mechanism. Absent for the built-in
+    /// models (and then not serialised, so their artifacts keep their form).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specimen_outcome: Option<super::outcome::SpecimenOutcome>,
 }

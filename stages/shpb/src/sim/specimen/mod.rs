@@ -48,4 +48,15 @@ pub trait Specimen {
     fn step(&mut self, a: f64, b: f64) -> Faces;
     /// Largest damage reached anywhere in the specimen, 1.
     fn max_damage(&self) -> f64;
+    /// Why the model cannot go on (an externally supplied model that failed,
+    /// e.g. an unstable DEM run): the time loop stops and the impact returns
+    /// [`super::ImpactError::Specimen`]. None by default.
+    fn error(&self) -> Option<String> {
+        None
+    }
+    /// What the model reports after the run (fragments, energy by mechanism),
+    /// taken once at the end. None by default (the built-in models).
+    fn outcome(&mut self) -> Option<super::outcome::SpecimenOutcome> {
+        None
+    }
 }

@@ -2,6 +2,7 @@
 //! conservation of energy and the hard cases of issue 4.
 
 mod elastic;
+mod external;
 mod models;
 mod pulse;
 

@@ -1,0 +1,150 @@
+//! Caller-supplied specimen models (`specimen_model = "dem"`): the factory
+//! runs, the record is the one a built-in model with the same faces gives,
+//! failures stop the run with a clear error, and `impact` alone asks for
+//! the model.
+
+use crate::sim::outcome::{EnergySplit, SpecimenOutcome};
+use crate::sim::specimen::ElasticSpecimen;
+use crate::sim::{
+    impact, impact_with, Coupling, Faces, ImpactError, ImpactParams, Specimen, SpecimenModel,
+};
+
+/// The elastic delay line behind the external interface, failing after
+/// `fail_after` steps when given, with an outcome of its step count.
+struct Wrapped {
+    inner: ElasticSpecimen,
+    steps: u64,
+    fail_after: Option<u64>,
+}
+
+impl Specimen for Wrapped {
+    fn step(&mut self, a: f64, b: f64) -> Faces {
+        self.steps += 1;
+        self.inner.step(a, b)
+    }
+    fn max_damage(&self) -> f64 {
+        0.0
+    }
+    fn error(&self) -> Option<String> {
+        match self.fail_after {
+            Some(n) if self.steps > n => Some("dem.time_step_safety: test failure".into()),
+            _ => None,
+        }
+    }
+    fn outcome(&mut self) -> Option<SpecimenOutcome> {
+        Some(SpecimenOutcome {
+            model: "wrapped".into(),
+            particles: 0,
+            tensile_cracks: 0,
+            shear_cracks: 0,
+            fragments: None,
+            crack_fractal: None,
+            energy: EnergySplit {
+                face_work_j: 0.0,
+                broken_bonds_j: 0.0,
+                friction_j: 0.0,
+                damping_j: 0.0,
+                kinetic_j: 0.0,
+                elastic_j: 0.0,
+                residual_j: 0.0,
+            },
+            resolution: vec![("steps".into(), self.steps as f64)],
+            notes: vec![],
+        })
+    }
+}
+
+fn params(model: SpecimenModel) -> ImpactParams {
+    let mut p = ImpactParams {
+        striker_velocity_m_s: Some(8.0),
+        specimen_model: model,
+        ..ImpactParams::default()
+    };
+    p.specimen.damage = false;
+    p
+}
+
+#[test]
+fn an_external_specimen_gives_the_record_of_the_same_builtin_model() {
+    let elastic = impact(&params(SpecimenModel::Elastic)).unwrap();
+    assert!(elastic.specimen_outcome.is_none());
+    let sp = params(SpecimenModel::Elastic).specimen;
+    let transit = sp.length_m() / sp.wave_speed_m_s();
+    let mut calls = 0;
+    let mut make = |c: Coupling| -> Result<Box<dyn Specimen>, String> {
+        calls += 1;
+        let delay = (transit / c.dt_s).round() as usize;
+        Ok(Box::new(Wrapped {
+            inner: ElasticSpecimen::new(c, sp.impedance_kg_s(), delay),
+            steps: 0,
+            fail_after: None,
+        }))
+    };
+    let dem = impact_with(&params(SpecimenModel::Dem), &mut make).unwrap();
+    assert_eq!(calls, 1);
+    assert_eq!(dem.model, "dem");
+    assert_eq!(dem.record.incident_strain, elastic.record.incident_strain);
+    assert_eq!(
+        dem.record.transmitted_strain,
+        elastic.record.transmitted_strain
+    );
+    let o = dem.specimen_outcome.as_ref().unwrap();
+    assert_eq!(o.resolution[0].1 as usize, dem.resolution.steps);
+    // The outcome is serialised for the external model only.
+    assert!(serde_json::to_string(&dem)
+        .unwrap()
+        .contains("specimen_outcome"));
+    assert!(!serde_json::to_string(&elastic)
+        .unwrap()
+        .contains("specimen_outcome"));
+    // With dispersion the model is built once per pass.
+    let mut p = params(SpecimenModel::Dem);
+    p.dispersion = true;
+    calls = 0;
+    let mut make2 = |c: Coupling| -> Result<Box<dyn Specimen>, String> {
+        calls += 1;
+        Ok(Box::new(ElasticSpecimen::new(c, sp.impedance_kg_s(), 10)))
+    };
+    impact_with(&p, &mut make2).unwrap();
+    assert_eq!(calls, 2);
+}
+
+#[test]
+fn a_failing_or_missing_external_model_is_an_error() {
+    let p = params(SpecimenModel::Dem);
+    match impact(&p) {
+        Err(ImpactError::Param(e)) => {
+            assert_eq!(e.field, "specimen_model");
+            assert!(e.message.contains("dem_specimen"), "{}", e.message);
+        }
+        other => panic!("expected a param error, got {other:?}"),
+    }
+    let mut refuse = |_: Coupling| -> Result<Box<dyn Specimen>, String> {
+        Err("dem.max_substeps: too few".into())
+    };
+    match impact_with(&p, &mut refuse) {
+        Err(ImpactError::Specimen(m)) => assert!(m.contains("dem.max_substeps")),
+        other => panic!("expected a specimen error, got {other:?}"),
+    }
+    let mut failing = |c: Coupling| -> Result<Box<dyn Specimen>, String> {
+        Ok(Box::new(Wrapped {
+            inner: ElasticSpecimen::new(c, 1e4, 5),
+            steps: 0,
+            fail_after: Some(1000),
+        }))
+    };
+    match impact_with(&p, &mut failing) {
+        Err(ImpactError::Specimen(m)) => {
+            assert!(
+                m.contains("at step 1000") && m.contains("dem.time_step_safety"),
+                "{m}"
+            )
+        }
+        other => panic!("expected a specimen error, got {other:?}"),
+    }
+    // impact_with insists on the model that says so.
+    assert!(matches!(
+        impact_with(&params(SpecimenModel::Lumped), &mut failing),
+        Err(ImpactError::Param(_))
+    ));
+}
