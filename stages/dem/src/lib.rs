@@ -39,3 +39,5 @@ pub use stages::pack::{pack, PackParams, RadiusPolicy};
 pub use stages::ucs::{ucs, UcsCurve, UcsParams, UcsResult};
 pub mod fractal;
 pub mod fragments;
+pub mod impact;
+pub use impact::{BarCoupledSpecimen, BarCouplingParams, DemImpactOutcome, FaceStep};

@@ -1,0 +1,89 @@
+//! [`BarCouplingParams`]: the knobs of a DEM specimen run between two bars.
+
+use crate::error::{check_range, ParamError};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// Default local damping α in the impact. Local damping
+/// F_d = −α·|F|·sign(v) is a device for reaching static equilibrium
+/// (Potyondy & Cundall 2004 used 0.7 for quasi-static tests); in a wave
+/// problem it removes about the share α of the work of every oscillation
+/// whatever its frequency, so it would attenuate the very pulses the bars
+/// measure. The dynamic run uses none: the energy the specimen absorbs goes
+/// into broken bonds, friction and the motion of fragments, as in the rock.
+pub const DEFAULT_IMPACT_DAMPING: f64 = 0.0;
+/// Default safety factor on the critical DEM time step.
+pub const DEFAULT_IMPACT_TIME_STEP_SAFETY: f64 = 0.8;
+/// Default largest number of DEM substeps per bar step.
+pub const DEFAULT_MAX_SUBSTEPS: u64 = 1000;
+/// Default unbalanced-force ratio of the relaxation before the impact.
+pub const DEFAULT_IMPACT_RELAX_RATIO: f64 = 1e-3;
+/// Default largest relaxation steps before the impact.
+pub const DEFAULT_IMPACT_RELAX_STEPS: u64 = 5000;
+
+/// Parameters of a bar-coupled DEM specimen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct BarCouplingParams {
+    /// Local damping α during the impact; [0, 0.99], default [`DEFAULT_IMPACT_DAMPING`].
+    #[schemars(range(min = 0.0, max = 0.99))]
+    pub damping: f64,
+    /// Fraction of the critical DEM time step used; (0, 1], default
+    /// [`DEFAULT_IMPACT_TIME_STEP_SAFETY`]. The substep is Δt_bar/n with n the
+    /// smallest whole number giving a step not above it.
+    #[schemars(range(min = 0.01, max = 1.0))]
+    pub time_step_safety: f64,
+    /// Largest DEM substeps per bar step; [1, 1e6], default [`DEFAULT_MAX_SUBSTEPS`].
+    #[schemars(range(min = 1, max = 1000000))]
+    pub max_substeps: u64,
+    /// Unbalanced-force ratio that ends the relaxation (damping 0.7, platens
+    /// clear) before the platens close on the specimen; [1e-8, 0.5], default
+    /// [`DEFAULT_IMPACT_RELAX_RATIO`].
+    #[schemars(range(min = 1e-8, max = 0.5))]
+    pub relax_ratio: f64,
+    /// Largest relaxation steps; [0, 1e7], default [`DEFAULT_IMPACT_RELAX_STEPS`].
+    #[schemars(range(min = 0, max = 10000000))]
+    pub relax_steps: u64,
+}
+
+impl Default for BarCouplingParams {
+    fn default() -> Self {
+        BarCouplingParams {
+            damping: DEFAULT_IMPACT_DAMPING,
+            time_step_safety: DEFAULT_IMPACT_TIME_STEP_SAFETY,
+            max_substeps: DEFAULT_MAX_SUBSTEPS,
+            relax_ratio: DEFAULT_IMPACT_RELAX_RATIO,
+            relax_steps: DEFAULT_IMPACT_RELAX_STEPS,
+        }
+    }
+}
+
+impl BarCouplingParams {
+    /// Check every range; `prefix` is the TOML table holding this struct
+    /// (e.g. `dem`), empty for none.
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        let f = |k: &str| {
+            if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            }
+        };
+        check_range(&f("damping"), self.damping, 0.0, 0.99)?;
+        check_range(&f("time_step_safety"), self.time_step_safety, 0.01, 1.0)?;
+        if !(1..=1_000_000).contains(&self.max_substeps) {
+            return Err(ParamError::new(
+                f("max_substeps"),
+                format!("must lie in [1, 1000000], got {}", self.max_substeps),
+            ));
+        }
+        check_range(&f("relax_ratio"), self.relax_ratio, 1e-8, 0.5)?;
+        if self.relax_steps > 10_000_000 {
+            return Err(ParamError::new(
+                f("relax_steps"),
+                format!("must lie in [0, 10000000], got {}", self.relax_steps),
+            ));
+        }
+        Ok(())
+    }
+}
