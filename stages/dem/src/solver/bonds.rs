@@ -12,7 +12,7 @@
 //! τ̄ = |F̄_s|/Ā + β̄·|M̄_t|·R̄/J̄ ≥ τ̄_c = c̄ − (F̄_n/Ā)·tan φ̄ breaks in shear.
 //! A broken bond carries nothing; the linear contact of the pair remains.
 
-use super::contacts::{rotate_into_plane, PairOut};
+use super::contacts::{rotate_into_plane, PairGeometry, PairOut};
 use super::par::{det_sum, Adjacency, STEP_CHUNK};
 use crate::material::PairTable;
 use crate::particles::{PairKind, ParticleSet};
@@ -273,8 +273,7 @@ impl BondSet {
 }
 
 /// Advance one intact bond; on breaking, set its status, zero its output and
-/// return its strain energy at breaking (the bilinear mean of the spring
-/// state before and after the increment, Σ_c F_c⁻·F_c⁺/(2·k_c)), J.
+/// return its strain energy at breaking (see [`bond_part`]), J.
 #[inline]
 fn bond_force(
     p: &ParticleSet,
@@ -286,61 +285,78 @@ fn bond_force(
 ) -> Option<f64> {
     let (i, j) = (rec.ends[0] as usize, rec.ends[1] as usize);
     let d = p.position_m[j] - p.position_m[i];
-    let dist = d.norm();
-    let n = if dist > 0.0 {
-        d * (1.0 / dist)
-    } else {
-        Vec3::new(0.0, 0.0, 1.0)
-    };
-    let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
-    let gap = dist - ri - rj;
-    let ai = n * (ri + 0.5 * gap);
-    let aj = n * -(rj + 0.5 * gap);
-    let wi = p.angular_velocity_rad_per_s[i];
-    let wj = p.angular_velocity_rad_per_s[j];
-    let vrel = (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
-    let vn = vrel.dot(n);
-    let vs = vrel - n * vn;
-    let dth = (wj - wi) * dt_s;
+    let pg = PairGeometry::new(p, i, j, d, d.norm2());
+    let dth = (p.angular_velocity_rad_per_s[j] - p.angular_velocity_rad_per_s[i]) * dt_s;
+    match bond_part(rec, g, beta, &pg, dth, dt_s) {
+        BondPart::Broke(e) => {
+            *out = PairOut::default();
+            Some(e)
+        }
+        BondPart::Carries(f, m) => {
+            *out = PairOut {
+                force_n: f,
+                torque_first: pg.ai.cross(-f) - m,
+                torque_second: pg.aj.cross(f) + m,
+            };
+            None
+        }
+    }
+}
+
+/// What one bond increment gave.
+pub(crate) enum BondPart {
+    /// Intact: force on the second particle, N, and moment on it, N·m.
+    Carries(Vec3, Vec3),
+    /// Broke in this step (status set): strain energy at breaking, J.
+    Broke(f64),
+}
+
+/// Advance the intact bond `rec` by one step with pair kinematics `pg` and
+/// relative rotation increment `dth` = (ω2 − ω1)·Δt; set its status when it
+/// breaks. The energy at breaking is the bilinear mean of the spring state
+/// before and after the increment, Σ_c F_c⁻·F_c⁺/(2·k_c) (see
+/// [`super::dissipation`]).
+#[inline(always)]
+pub(crate) fn bond_part(
+    rec: &mut BondRecord,
+    g: &BondGeometry,
+    beta: f64,
+    pg: &PairGeometry,
+    dth: Vec3,
+    dt_s: f64,
+) -> BondPart {
+    let n = pg.n;
     let dth_n = dth.dot(n);
     let dth_s = dth - n * dth_n;
     let fn_old = rec.normal_force_n;
     let fs_old = rotate_into_plane(rec.shear_force_n, n);
     let mt_old = rec.twist_moment_n_m;
     let mb_old = rotate_into_plane(rec.bending_moment_n_m, n);
-    rec.normal_force_n = fn_old + g.kn_area * vn * dt_s;
-    rec.shear_force_n = fs_old - vs * (g.ks_area * dt_s);
-    rec.twist_moment_n_m = mt_old - g.ks_polar * dth_n;
-    rec.bending_moment_n_m = mb_old - dth_s * g.kn_inertia;
-    let sigma_n = rec.normal_force_n * g.inv_area;
-    let sigma = sigma_n + beta * rec.bending_moment_n_m.norm() * g.r_over_i;
-    let tau =
-        rec.shear_force_n.norm() * g.inv_area + beta * rec.twist_moment_n_m.abs() * g.r_over_j;
+    let fn_new = fn_old + g.kn_area * pg.vn * dt_s;
+    let fs_new = fs_old - pg.vs * (g.ks_area * dt_s);
+    let mt_new = mt_old - g.ks_polar * dth_n;
+    let mb_new = mb_old - dth_s * g.kn_inertia;
+    rec.normal_force_n = fn_new;
+    rec.shear_force_n = fs_new;
+    rec.twist_moment_n_m = mt_new;
+    rec.bending_moment_n_m = mb_new;
+    let sigma_n = fn_new * g.inv_area;
+    let sigma = sigma_n + beta * mb_new.norm() * g.r_over_i;
+    let tau = fs_new.norm() * g.inv_area + beta * mt_new.abs() * g.r_over_j;
     let tau_c = g.cohesion_pa - sigma_n * g.tan_phi;
     let status = if sigma >= g.tensile_pa {
         BondStatus::BrokenTensile
     } else if tau >= tau_c {
         BondStatus::BrokenShear
     } else {
-        BondStatus::Intact
+        // Force on the second particle: the tensile normal force pulls it back.
+        return BondPart::Carries(n * -fn_new + fs_new, n * mt_new + mb_new);
     };
-    if status != BondStatus::Intact {
-        rec.status = status;
-        *out = PairOut::default();
-        let e = 0.5
-            * (fn_old * rec.normal_force_n / g.kn_area
-                + fs_old.dot(rec.shear_force_n) / g.ks_area
-                + mt_old * rec.twist_moment_n_m / g.ks_polar
-                + mb_old.dot(rec.bending_moment_n_m) / g.kn_inertia);
-        return Some(e);
-    }
-    // Force on the second particle: the tensile normal force pulls it back.
-    let f = n * -rec.normal_force_n + rec.shear_force_n;
-    let m = n * rec.twist_moment_n_m + rec.bending_moment_n_m;
-    *out = PairOut {
-        force_n: f,
-        torque_first: ai.cross(-f) - m,
-        torque_second: aj.cross(f) + m,
-    };
-    None
+    rec.status = status;
+    BondPart::Broke(
+        0.5 * (fn_old * fn_new / g.kn_area
+            + fs_old.dot(fs_new) / g.ks_area
+            + mt_old * mt_new / g.ks_polar
+            + mb_old.dot(mb_new) / g.kn_inertia),
+    )
 }

@@ -7,7 +7,7 @@
 //! F_s ← F_s − k_s·Δu_s, rotated into the current contact plane each step,
 //! and capped by Coulomb friction |F_s| ≤ μ·F_n.
 
-use super::par::{Adjacency, STEP_CHUNK};
+use super::par::Adjacency;
 use crate::material::PairTable;
 use crate::particles::{PairKind, ParticleSet};
 use crate::vec3::Vec3;
@@ -28,13 +28,14 @@ pub struct PairOut {
 /// Contact state on the Verlet pairs.
 #[derive(Debug, Clone, Default)]
 pub struct ContactSet {
-    /// Pairs `[i, j]`, sorted (the Verlet list).
+    /// Pairs `[i, j]`, sorted (the Verlet list merged with the intact bonds).
     pub pairs: Vec<[u32; 2]>,
     /// Shear force history on the second particle, N.
     pub shear_n: Vec<Vec3>,
     /// Normal force magnitude of the last step, N (0 when not touching).
     pub normal_n: Vec<f64>,
-    /// Per-pair output of the last step.
+    /// Per-pair output of the last step: the contact force plus, on a bonded
+    /// pair, the parallel-bond force and moment (the solver's fused pass).
     pub out: Vec<PairOut>,
     /// Per-particle adjacency into `pairs`.
     pub adjacency: Adjacency,
@@ -112,36 +113,6 @@ impl ContactSet {
             .collect();
     }
 
-    /// Compute every pair's force for time step `dt_s` (velocities at the half
-    /// step); returns the energy dissipated by friction in the step, J
-    /// (see [`super::dissipation`]), summed over fixed chunks in order.
-    pub fn compute(&mut self, p: &ParticleSet, dt_s: f64) -> f64 {
-        let pairs = &self.pairs;
-        let parts: Vec<f64> = self
-            .out
-            .par_chunks_mut(STEP_CHUNK)
-            .zip(self.shear_n.par_chunks_mut(STEP_CHUNK))
-            .zip(self.normal_n.par_chunks_mut(STEP_CHUNK))
-            .zip(self.coefficients.par_chunks(STEP_CHUNK))
-            .enumerate()
-            .map(|(c, (((out, shear), fnorm), coef))| {
-                let base = c * STEP_CHUNK;
-                let mut loss = 0.0;
-                for (k, (((out, shear), fnorm), coef)) in out
-                    .iter_mut()
-                    .zip(shear.iter_mut())
-                    .zip(fnorm.iter_mut())
-                    .zip(coef.iter())
-                    .enumerate()
-                {
-                    loss += pair_force(p, pairs[base + k], coef, dt_s, out, shear, fnorm);
-                }
-                loss
-            })
-            .collect();
-        parts.iter().sum()
-    }
-
     /// Elastic energy stored in the contacts, J: Σ k_n·δ²/2 + |F_s|²/(2·k_s).
     pub fn strain_energy(&self, p: &ParticleSet, table: &PairTable) -> f64 {
         super::par::det_sum(self.pairs.len(), |k| {
@@ -160,66 +131,95 @@ impl ContactSet {
     }
 }
 
-/// One pair's linear contact force; returns its friction loss of the step, J.
-#[inline]
-fn pair_force(
-    p: &ParticleSet,
-    [i, j]: [u32; 2],
+/// The contact part of a touching pair with geometry `g`: updates the shear
+/// history `shear` and the normal force `fnorm`, returns the contact force on
+/// the second particle and adds the friction loss of the step (see
+/// [`super::dissipation`]) to `loss`.
+#[inline(always)]
+pub(crate) fn contact_part(
+    g: &PairGeometry,
     coef: &[f64; 3],
     dt_s: f64,
-    out: &mut PairOut,
     shear: &mut Vec3,
     fnorm: &mut f64,
-) -> f64 {
-    let (i, j) = (i as usize, j as usize);
-    let d = p.position_m[j] - p.position_m[i];
-    let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
-    let d2 = d.norm2();
+    loss: &mut f64,
+) -> Vec3 {
     let [kn, ks, mu] = *coef;
-    if d2 >= (ri + rj) * (ri + rj) || d2 == 0.0 {
-        let mut loss = 0.0;
-        if *fnorm != 0.0 || *shear != Vec3::ZERO {
-            // The opening contact drops its shear spring (booked as friction).
-            if ks > 0.0 {
-                loss = 0.5 * shear.norm2() / ks;
-            }
-            *out = PairOut::default();
-            *shear = Vec3::ZERO;
-            *fnorm = 0.0;
-        }
-        return loss;
-    }
-    let dist = d2.sqrt();
-    let overlap = ri + rj - dist;
-    let n = d * (1.0 / dist);
-    let fn_ = kn * overlap;
-    let ai = n * (ri - 0.5 * overlap);
-    let aj = n * -(rj - 0.5 * overlap);
-    let wi = p.angular_velocity_rad_per_s[i];
-    let wj = p.angular_velocity_rad_per_s[j];
-    let vrel = (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
-    let vs = vrel - n * vrel.dot(n);
-    let f_rot = rotate_into_plane(*shear, n);
-    let mut fs = f_rot - vs * (ks * dt_s);
+    let fn_ = kn * -g.gap;
+    let f_rot = rotate_into_plane(*shear, g.n);
+    let mut fs = f_rot - g.vs * (ks * dt_s);
     let cap = mu * fn_;
     let m2 = fs.norm2();
-    let mut loss = 0.0;
     if m2 > cap * cap {
         let m = m2.sqrt();
         let fc = if m > 0.0 { fs * (cap / m) } else { Vec3::ZERO };
         if ks > 0.0 {
             // D = (F_rot + F_cap)·(F_trial − F_cap)/(2·k_s) (mean force × slip).
-            loss = (f_rot + fc).dot(fs - fc) / (2.0 * ks);
+            *loss += (f_rot + fc).dot(fs - fc) / (2.0 * ks);
         }
         fs = fc;
     }
     *shear = fs;
     *fnorm = fn_;
-    let f = n * fn_ + fs;
-    *out = PairOut {
-        force_n: f,
-        torque_first: ai.cross(-f),
-        torque_second: aj.cross(f),
-    };
-    loss
+    g.n * fn_ + fs
+}
+
+/// A contact that is not touching: drop its shear spring (its energy is
+/// booked as friction into `loss`) and zero its normal force.
+#[inline(always)]
+pub(crate) fn contact_open(coef: &[f64; 3], shear: &mut Vec3, fnorm: &mut f64, loss: &mut f64) {
+    if *shear != Vec3::ZERO && coef[1] > 0.0 {
+        *loss += 0.5 * shear.norm2() / coef[1];
+    }
+    *shear = Vec3::ZERO;
+    *fnorm = 0.0;
+}
+
+/// Kinematics of a pair `[i, j]` at the current state: unit normal from the
+/// first to the second particle, surface gap, contact-point arms (from each
+/// centre to the mid-gap point), relative velocity of the contact points
+/// (second minus first) and its normal and tangential parts.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairGeometry {
+    /// Unit normal (0, 0, 1 when the centres coincide).
+    pub n: Vec3,
+    /// Surface gap d − R1 − R2, m (negative = overlap).
+    pub gap: f64,
+    /// Arm of the first particle, m.
+    pub ai: Vec3,
+    /// Arm of the second particle, m.
+    pub aj: Vec3,
+    /// Normal relative velocity, m/s.
+    pub vn: f64,
+    /// Tangential relative velocity, m/s.
+    pub vs: Vec3,
+}
+
+impl PairGeometry {
+    /// Geometry of `[i, j]` with centre offset `d` (of squared length `d2`).
+    #[inline(always)]
+    pub fn new(p: &ParticleSet, i: usize, j: usize, d: Vec3, d2: f64) -> Self {
+        let dist = d2.sqrt();
+        let n = if dist > 0.0 {
+            d * (1.0 / dist)
+        } else {
+            Vec3::new(0.0, 0.0, 1.0)
+        };
+        let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
+        let gap = dist - ri - rj;
+        let ai = n * (ri + 0.5 * gap);
+        let aj = n * -(rj + 0.5 * gap);
+        let wi = p.angular_velocity_rad_per_s[i];
+        let wj = p.angular_velocity_rad_per_s[j];
+        let vrel = (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
+        let vn = vrel.dot(n);
+        PairGeometry {
+            n,
+            gap,
+            ai,
+            aj,
+            vn,
+            vs: vrel - n * vn,
+        }
+    }
 }

@@ -1,5 +1,5 @@
 //! Integrate phase: gather each particle's force and torque from its pairs in a
-//! fixed order (its adjacency lists), apply local non-viscous damping, advance
+//! fixed order (pair order, [`super::pairs::PairLinks::gather`]), apply local non-viscous damping, advance
 //! by the central-difference (leapfrog) scheme of PFC:
 //!   v(t+Δt/2) = v(t−Δt/2) + (F(t) + F_d)/m·Δt,   x(t+Δt) = x(t) + v(t+Δt/2)·Δt,
 //!   ω(t+Δt/2) = ω(t−Δt/2) + (M(t) + M_d)/I·Δt,
@@ -8,7 +8,8 @@
 //! per component, α = 0.7 by default.
 
 use super::contacts::PairOut;
-use super::par::{Adjacency, STEP_CHUNK};
+use super::pairs::PairLinks;
+use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
@@ -33,21 +34,6 @@ pub fn damping(f: Vec3, v: Vec3, alpha: f64) -> Vec3 {
         -alpha * f.y.abs() * sgn(v.y),
         -alpha * f.z.abs() * sgn(v.z),
     )
-}
-
-/// Sum the force and torque on particle `i` from one adjacency list.
-#[inline]
-fn gather(adj: &Adjacency, out: &[PairOut], i: usize, f: &mut Vec3, t: &mut Vec3) {
-    for &e in adj.of(i) {
-        let o = &out[(e >> 1) as usize];
-        if e & 1 == 0 {
-            *f -= o.force_n;
-            *t += o.torque_first;
-        } else {
-            *f += o.force_n;
-            *t += o.torque_second;
-        }
-    }
 }
 
 /// What the integrate phase found.
@@ -77,10 +63,8 @@ impl IntegrateFlags {
 
 /// Inputs of one integration step.
 pub struct IntegrateInput<'a> {
-    /// Contact outputs and adjacency.
-    pub contacts: (&'a Adjacency, &'a [PairOut]),
-    /// Bond outputs and adjacency.
-    pub bonds: (&'a Adjacency, &'a [PairOut]),
+    /// Pair links and the fused pair outputs.
+    pub pairs: (&'a PairLinks, &'a [PairOut]),
     /// External (wall) force per particle, N.
     pub ext_force: &'a [Vec3],
     /// Time step, s.
@@ -122,8 +106,7 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                 let i = base + k;
                 let mut f = inp.ext_force[i];
                 let mut t = Vec3::ZERO;
-                gather(inp.contacts.0, inp.contacts.1, i, &mut f, &mut t);
-                gather(inp.bonds.0, inp.bonds.1, i, &mut f, &mut t);
+                inp.pairs.0.gather(inp.pairs.1, i, &mut f, &mut t);
                 *fout = f;
                 let m = mass[i] * inp.mass_scale;
                 let inertia = 0.4 * m * rref[i] * rref[i];

@@ -13,25 +13,19 @@ use crate::error::DemError;
 pub fn mean_stress_pa(s: &Solver, v_m3: f64) -> f64 {
     let p = &s.particles;
     let c = &s.contacts;
-    let contacts = det_sum(c.pairs.len(), |k| {
+    // The fused pair outputs hold contact plus bond force of each pair.
+    let sum = det_sum(c.pairs.len(), |k| {
         let [i, j] = c.pairs[k];
         let l = p.position_m[j as usize] - p.position_m[i as usize];
         c.out[k].force_n.dot(l)
     });
-    let b = &s.bonds;
-    let bonds = det_sum(b.records.len(), |k| {
-        let r = &b.records[k];
-        if r.status != BondStatus::Intact {
-            return 0.0;
-        }
-        let l = p.position_m[r.ends[1] as usize] - p.position_m[r.ends[0] as usize];
-        b.out[k].force_n.dot(l)
-    });
-    (contacts + bonds) / (3.0 * v_m3)
+    sum / (3.0 * v_m3)
 }
 
 /// Unbalanced-force ratio: mean |resultant force| over mean |pair force|
-/// (PFC's "mean force ratio"); 0 for an assembly without forces.
+/// (PFC's "mean force ratio"), with contacts and intact bonds counted as
+/// separate force carriers; 0 for an assembly without forces. The shear
+/// force of each lies in the contact plane, so |F| = √(F_n² + |F_s|²).
 pub fn unbalanced_force_ratio(s: &Solver) -> f64 {
     let f = s.force();
     let n = f.len().max(1) as f64;
@@ -42,8 +36,15 @@ pub fn unbalanced_force_ratio(s: &Solver) -> f64 {
     if m == 0 {
         return 0.0;
     }
-    let pair = det_sum(c.pairs.len(), |k| c.out[k].force_n.norm())
-        + det_sum(b.records.len(), |k| b.out[k].force_n.norm());
+    let pair = det_sum(c.pairs.len(), |k| {
+        (c.normal_n[k] * c.normal_n[k] + c.shear_n[k].norm2()).sqrt()
+    }) + det_sum(b.records.len(), |k| {
+        let r = &b.records[k];
+        if r.status != BondStatus::Intact {
+            return 0.0;
+        }
+        (r.normal_force_n * r.normal_force_n + r.shear_force_n.norm2()).sqrt()
+    });
     let active = c.normal_n.iter().filter(|x| **x > 0.0).count() + b.intact();
     if pair == 0.0 || active == 0 {
         return 0.0;
@@ -82,19 +83,14 @@ pub fn particle_stress_pa(s: &Solver) -> Vec<[f64; 6]> {
         o[4] -= 0.5 * (arm.y * f.z + arm.z * f.y) / v;
         o[5] -= 0.5 * (arm.z * f.x + arm.x * f.z) / v;
     };
+    // The fused pair outputs hold contact plus bond force of each pair.
     let pairs = s
         .contacts
         .pairs
         .iter()
         .zip(&s.contacts.out)
         .map(|(e, o)| (*e, o.force_n));
-    let bonds = s
-        .bonds
-        .records
-        .iter()
-        .zip(&s.bonds.out)
-        .map(|(r, o)| (r.ends, o.force_n));
-    for ([i, j], f) in pairs.chain(bonds) {
+    for ([i, j], f) in pairs {
         if f == crate::vec3::Vec3::ZERO {
             continue;
         }

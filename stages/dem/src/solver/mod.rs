@@ -13,6 +13,7 @@ pub mod dissipation;
 pub mod integrate;
 pub mod measure;
 pub mod neighbours;
+pub mod pairs;
 pub mod par;
 pub mod stability;
 pub mod thermal;
@@ -29,6 +30,7 @@ use bonds::{BondRecord, BondSet, BondStatus};
 use contacts::ContactSet;
 pub use dissipation::Dissipation;
 use neighbours::VerletList;
+use pairs::PairLinks;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -100,9 +102,10 @@ impl SolverConfig {
 pub struct PhaseTimes {
     /// Verlet checks and rebuilds (incl. the critical time step).
     pub neighbours_s: f64,
-    /// Linear contacts.
+    /// The fused pair pass: linear contacts and parallel bonds ([`pairs`]).
     pub contacts_s: f64,
-    /// Parallel bonds.
+    /// Crack bookkeeping of the bonds that broke (the bond law itself runs in
+    /// the fused pair pass, timed in `contacts_s`).
     pub bonds_s: f64,
     /// Walls.
     pub walls_s: f64,
@@ -198,6 +201,8 @@ pub struct Solver {
     pub energy_budget_j: f64,
     dissipation: Dissipation,
     verlet: VerletList,
+    links: PairLinks,
+    wall_ref: Vec<Vec3>,
     force: Vec<Vec3>,
     ext_force: Vec<Vec3>,
     stale: bool,
@@ -227,6 +232,8 @@ impl Solver {
         let bonds = BondSet::new(bond_records, &particles, &table);
         let mut s = Solver {
             verlet: VerletList::new(config.skin_m),
+            links: PairLinks::default(),
+            wall_ref: Vec::new(),
             force: vec![Vec3::ZERO; n],
             ext_force: vec![Vec3::ZERO; n],
             particles,
@@ -273,15 +280,16 @@ impl Solver {
         self.verlet
             .rebuild(&self.particles.position_m, &self.particles.radius_m);
         let n = self.particles.len();
-        let pairs = std::mem::take(&mut self.verlet.pairs);
-        self.contacts.set_pairs(n, pairs.clone());
+        let pairs = pairs::merge_bond_pairs(&self.verlet.pairs, &self.bonds.records);
+        self.links = PairLinks::build(n, &pairs, &self.bonds.records);
+        self.contacts.set_pairs(n, pairs);
         self.contacts
             .refresh_coefficients(&self.particles, &self.table);
-        self.verlet.pairs = pairs;
         let reach = self.config.skin_m;
         for w in &mut self.walls {
             w.refresh(&self.particles, reach);
         }
+        self.wall_ref = self.walls.iter().map(wall_point).collect();
         self.ext_force.iter_mut().for_each(|f| *f = Vec3::ZERO);
         self.critical_dt_s = stability::critical_time_step(self);
         match self.config.fixed_time_step_s {
@@ -309,6 +317,7 @@ impl Solver {
     pub fn step(&mut self) -> Result<(), DemError> {
         let t0 = Instant::now();
         if self.stale
+            || self.wall_travel() >= 0.5 * self.config.skin_m
             || self
                 .verlet
                 .needs_rebuild(&self.particles.position_m, &self.particles.radius_m)
@@ -320,12 +329,29 @@ impl Solver {
         // first step x(t − Δt) is not part of the history the bonds and shear
         // springs were made from, so their increments start at zero.
         let dt_incr = if self.step == 0 { 0.0 } else { self.dt_s };
-        self.dissipation.friction_j += self.contacts.compute(&self.particles, dt_incr);
+        let c = &mut self.contacts;
+        let step = pairs::compute(
+            &self.particles,
+            &pairs::PairInput {
+                pairs: &c.pairs,
+                coefficients: &c.coefficients,
+                geometry: &self.bonds.geometry,
+                links: &self.links,
+                beta: self.table.moment_contribution,
+                dt_s: dt_incr,
+            },
+            pairs::PairState {
+                out: &mut c.out,
+                shear: &mut c.shear_n,
+                normal: &mut c.normal_n,
+                records: &mut self.bonds.records,
+            },
+        );
+        self.dissipation.friction_j += step.friction_j;
         let t2 = Instant::now();
-        let broke = self.bonds.compute(&self.particles, &self.table, dt_incr);
-        if broke {
-            self.dissipation.broken_bond_j += self.bonds.broken_energy_j;
-            self.record_cracks();
+        if !step.broken.is_empty() {
+            self.dissipation.broken_bond_j += step.broken_bond_j;
+            self.record_cracks(&step.broken);
         }
         let t3 = Instant::now();
         walls::apply_walls(&mut self.walls, &self.particles, &mut self.ext_force);
@@ -337,8 +363,7 @@ impl Solver {
         }
         let t4 = Instant::now();
         let inp = integrate::IntegrateInput {
-            contacts: (&self.contacts.adjacency, &self.contacts.out),
-            bonds: (&self.bonds.adjacency, &self.bonds.out),
+            pairs: (&self.links, &self.contacts.out),
             ext_force: &self.ext_force,
             dt_s: self.dt_s,
             damping: self.config.damping,
@@ -360,13 +385,10 @@ impl Solver {
         res
     }
 
-    fn record_cracks(&mut self) {
+    fn record_cracks(&mut self, broken: &[u32]) {
         let p = &self.particles;
-        for (k, b) in self.bonds.broke_now.iter().enumerate() {
-            if !*b {
-                continue;
-            }
-            let r = &self.bonds.records[k];
+        for &k in broken {
+            let r = &self.bonds.records[k as usize];
             let (i, j) = (r.ends[0] as usize, r.ends[1] as usize);
             let d = p.position_m[j] - p.position_m[i];
             let dist = d.norm().max(1e-300);
@@ -423,6 +445,22 @@ impl Solver {
         self.dissipation.external_j += after - before;
     }
 
+    /// Largest travel of a plane wall along its normal since the last refresh
+    /// of the wall candidates, m. A particle that was not a candidate had a
+    /// gap ≥ skin; it stays out of reach while its own motion (< skin/2 by the
+    /// Verlet rule) plus the wall's travel stays below the skin, so a travel
+    /// of skin/2 forces a rebuild.
+    fn wall_travel(&self) -> f64 {
+        self.walls
+            .iter()
+            .zip(&self.wall_ref)
+            .map(|(w, r)| match w.shape {
+                walls::WallShape::Plane { point_m, normal } => (point_m - *r).dot(normal).abs(),
+                walls::WallShape::Cylinder { .. } => 0.0,
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// Cumulative energy put in and dissipated since the solver was built
     /// (see [`dissipation`] for the definitions and the balance).
     pub fn dissipation(&self) -> Dissipation {
@@ -454,5 +492,13 @@ impl Solver {
     /// Bond records (persistent state).
     pub fn bond_records(&self) -> &[BondRecord] {
         &self.bonds.records
+    }
+}
+
+/// Reference point of a wall (its plane point; the origin for the cylinder).
+fn wall_point(w: &Wall) -> Vec3 {
+    match w.shape {
+        walls::WallShape::Plane { point_m, .. } => point_m,
+        walls::WallShape::Cylinder { .. } => Vec3::ZERO,
     }
 }
