@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use crate::artifact::Artifact;
 use crate::cache::{Cache, KeyBuilder, Lookup};
 use crate::pipeline::{Instance, Plan, Wire};
-use crate::stage::{Ctx, InputValue, Inputs, StageError};
+use crate::stage::{Ctx, InputValue, Inputs, NodeSink, StageError};
 
 /// How a node ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,6 +85,11 @@ pub trait RunObserver: Sync {
     fn node_started(&self, _inst: &Instance) {}
     /// A node ended.
     fn node_finished(&self, _inst: &Instance, _result: &NodeResult) {}
+    /// The sink a node's stage reports to while it computes (progress,
+    /// output files, scene messages); the default shows and keeps nothing.
+    fn node_sink<'s>(&'s self, _inst: &Instance) -> Box<dyn NodeSink + 's> {
+        Box::new(())
+    }
 }
 
 impl RunObserver for () {}
@@ -370,10 +375,12 @@ fn run_one(
         cache,
         enabled: opts.use_cache,
     };
+    let sink = obs.node_sink(inst);
     let ctx = Ctx {
         seed: plan.decl.seed,
         files: &inst.files,
         memo: &memo,
+        sink: &*sink,
     };
     let compute_start = Instant::now();
     let computed = std::panic::catch_unwind(AssertUnwindSafe(|| {

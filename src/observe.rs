@@ -1,7 +1,11 @@
 //! The run observer that records each finished node into the MCAP log and
-//! shows progress on a terminal (nothing when stderr is piped).
+//! shows progress on a terminal (nothing when stderr is piped). While a node
+//! computes, its stage reports through a [`NodeSink`]: progress lines go to
+//! the bar's message, scene messages into the log on `/scene/<node id>`, and
+//! output files under `<run dir>/vtk/<node>/` ([`node_folder_name`]).
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::path::PathBuf;
 use std::sync::Mutex;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -9,6 +13,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use crate::exec::{NodeResult, RunObserver, Status};
 use crate::log::{CacheStatus, FileRecord, InputRecord, NodeRecord, RunLogWriter};
 use crate::pipeline::{Instance, Plan, Wire};
+use crate::stage::NodeSink;
 
 /// Records nodes into a log and draws a progress bar.
 pub struct LogObserver<'a> {
@@ -17,6 +22,7 @@ pub struct LogObserver<'a> {
     attached: Mutex<BTreeSet<String>>,
     hashes: Mutex<BTreeMap<usize, String>>,
     bar: ProgressBar,
+    files_dir: Option<PathBuf>,
     /// Problems met while logging (reported after the run).
     pub problems: Mutex<Vec<String>>,
 }
@@ -44,8 +50,22 @@ impl<'a> LogObserver<'a> {
             attached: Mutex::new(BTreeSet::new()),
             hashes: Mutex::new(BTreeMap::new()),
             bar,
+            files_dir: None,
             problems: Mutex::new(Vec::new()),
         }
+    }
+
+    /// Let nodes write output files, each under `dir/<node folder>`.
+    pub fn with_files_dir(mut self, dir: PathBuf) -> Self {
+        self.files_dir = Some(dir);
+        self
+    }
+
+    fn problem(&self, p: String) {
+        self.problems
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(p);
     }
 
     /// Close the log (summary and index written) and the progress bar.
@@ -109,7 +129,62 @@ pub fn input_records(
     out
 }
 
+/// The folder name of a node's output files: its id with `[` as `.`, `,`
+/// as `.`, `]` dropped and any other character outside `A-Z a-z 0-9 . _ = -`
+/// as `_` (so `ucs[temperature_c=-20]` is `ucs.temperature_c=-20`).
+pub fn node_folder_name(id: &str) -> String {
+    id.chars()
+        .filter(|c| *c != ']')
+        .map(|c| match c {
+            '[' | ',' => '.',
+            c if c.is_ascii_alphanumeric() || "._=-".contains(c) => c,
+            _ => '_',
+        })
+        .collect()
+}
+
+/// What one node's stage reports to while it computes.
+struct Sink<'o, 'a> {
+    obs: &'o LogObserver<'a>,
+    node: String,
+}
+
+impl NodeSink for Sink<'_, '_> {
+    fn shows_progress(&self) -> bool {
+        !self.obs.bar.is_hidden()
+    }
+    fn progress(&self, line: &str) {
+        self.obs.bar.set_message(format!("{}: {line}", self.node));
+    }
+    fn output_dir(&self) -> Option<PathBuf> {
+        self.obs
+            .files_dir
+            .as_ref()
+            .map(|d| d.join(node_folder_name(&self.node)))
+    }
+    fn scene(&self, json: &[u8]) {
+        let mut guard = self.obs.writer.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(w) = guard.as_mut() {
+            if let Err(e) = w.scene(&self.node, json) {
+                drop(guard);
+                self.obs
+                    .problem(format!("could not log a scene of node {}: {e}", self.node));
+            }
+        }
+    }
+    fn warning(&self, message: &str) {
+        self.obs.problem(format!("node {}: {message}", self.node));
+    }
+}
+
 impl RunObserver for LogObserver<'_> {
+    fn node_sink<'s>(&'s self, inst: &Instance) -> Box<dyn NodeSink + 's> {
+        Box::new(Sink {
+            obs: self,
+            node: inst.id.clone(),
+        })
+    }
+
     fn node_started(&self, inst: &Instance) {
         self.bar.set_message(inst.id.clone());
     }

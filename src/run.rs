@@ -134,7 +134,9 @@ pub fn run(path: &Path, registry: &Registry, opts: &RunOptions) -> Result<RunSum
         use_cache: !opts.no_cache,
         jobs: opts.jobs,
     };
-    let obs = LogObserver::new(&plan, Some(writer), opts.progress);
+    // Output files of nodes (DEM VTK series) go to <run dir>/vtk/<node>/.
+    let obs =
+        LogObserver::new(&plan, Some(writer), opts.progress).with_files_dir(run_dir.join("vtk"));
     let results = exec::execute_only(&plan, &cache, &exec_opts, selection.as_ref(), &obs);
     let results: Vec<NodeResult> = results
         .into_iter()

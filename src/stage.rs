@@ -95,7 +95,36 @@ pub struct Ctx<'a> {
     pub files: &'a [LoadedFile],
     /// Cached sub-computations (e.g. calibration trials).
     pub memo: &'a dyn crate::memo::Memo,
+    /// Where the running node shows progress and leaves output files and
+    /// scene messages (`&()` shows and keeps nothing).
+    pub sink: &'a dyn NodeSink,
 }
+
+/// What a running node may show and leave besides its artifact: a progress
+/// line, output files (VTK) under the run directory, and scene messages for
+/// the run log. None of it enters the artifact or the cache key, and a cache
+/// hit produces none of it (the stage does not run). Every method does
+/// nothing by default; `()` is the silent sink.
+pub trait NodeSink: Sync {
+    /// Whether progress lines are shown (callers skip formatting them when not).
+    fn shows_progress(&self) -> bool {
+        false
+    }
+    /// The node's current progress, one line (callers rate-limit it).
+    fn progress(&self, _line: &str) {}
+    /// The folder for this node's output files (`<run dir>/vtk/<node>`), not
+    /// yet created; None when the run keeps no files.
+    fn output_dir(&self) -> Option<std::path::PathBuf> {
+        None
+    }
+    /// One `foxglove.SceneUpdate` JSON message for the node's scene topic
+    /// (`/scene/<node id>` in the run log).
+    fn scene(&self, _json: &[u8]) {}
+    /// A problem met while writing outputs (the run lists it with its warnings).
+    fn warning(&self, _message: &str) {}
+}
+
+impl NodeSink for () {}
 
 pub use crate::log::Series;
 

@@ -7,8 +7,9 @@
 //! - `/nodes` is channel 1;
 //! - `/artifact/<node i>` is channel `2 + i`;
 //! - series `j` (0-based, in the order the stage returns them) of node `i`
-//!   is channel `2 + n + i·s + j`, with `s = min(64, ⌊(65535 − 2 − n) / n⌋)`
-//!   series slots per node.
+//!   is channel `2 + n + i·s + j`, with `s = min(64, ⌊(65535 − 2 − 2n) / n⌋)`
+//!   series slots per node;
+//! - `/scene/<node i>` is channel `2 + n + n·s + i`.
 //!
 //! Every channel's schema has the channel's id (schema id 1 is the node
 //! record schema), so schema ids are deterministic too. Without a plan
@@ -32,6 +33,8 @@ pub struct ChannelIds {
     slots: usize,
     /// Next id in sequential mode.
     next_free: usize,
+    /// Scene ids given in sequential mode (one channel per node).
+    scenes: BTreeMap<String, u16>,
 }
 
 impl ChannelIds {
@@ -48,7 +51,7 @@ impl ChannelIds {
             }
         }
         let slots = (usize::from(u16::MAX) - 2)
-            .saturating_sub(n)
+            .saturating_sub(2 * n)
             .checked_div(n)
             .unwrap_or(0)
             .min(MAX_SERIES_PER_NODE);
@@ -61,6 +64,7 @@ impl ChannelIds {
             planned: map,
             slots,
             next_free: 2,
+            scenes: BTreeMap::new(),
         })
     }
 
@@ -96,6 +100,22 @@ impl ChannelIds {
                 reason: format!("node {node:?} records more than {} series", self.slots),
             }),
             None => self.sequential(),
+        }
+    }
+
+    /// Id of the scene channel of `node`.
+    pub fn scene(&mut self, node: &str) -> Result<u16, LogError> {
+        let n = self.planned.len();
+        match self.planned.get(node) {
+            Some(&i) => Ok(to_id(2 + n + n * self.slots + i)),
+            None => match self.scenes.get(node) {
+                Some(&id) => Ok(id),
+                None => {
+                    let id = self.sequential()?;
+                    self.scenes.insert(node.to_string(), id);
+                    Ok(id)
+                }
+            },
         }
     }
 
@@ -137,6 +157,15 @@ mod tests {
             assert!(seen.insert(*id), "id {id} given twice");
         }
         assert_eq!(seen.len(), 1 + 300 * (1 + fwd.slots));
+        for i in 0..300 {
+            let id = fwd.scene(&format!("n{i}")).unwrap();
+            assert!(seen.insert(id), "scene id {id} collides");
+        }
+        // The largest plan that still gets one series slot keeps every id below 65536.
+        let big: Vec<String> = (0..21_844).map(|i| format!("b{i}")).collect();
+        let mut b = ChannelIds::new(&big).unwrap();
+        assert_eq!(b.slots, 1);
+        assert!(b.scene("b21843").unwrap() > b.series("b21843", 0).unwrap());
         assert!(fwd.series("n0", fwd.slots).is_err());
     }
 

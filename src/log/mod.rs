@@ -12,6 +12,7 @@
 //! | channel | [`NODES_TOPIC`] (`/nodes`) | one [`NodeRecord`] JSON message per finished node |
 //! | channel | `/artifact/<node id>` | the node's output artifact JSON (one message) |
 //! | channel | `/series/<node id>/<series name>` | one JSON message `{column: value, ...}` per row |
+//! | channel | `/scene/<node id>` | `foxglove.SceneUpdate` JSON messages (particle snapshots of DEM stages, see `scene.rs`) |
 //!
 //! All channels use message encoding `json` and JSON Schema schemas (schema
 //! encoding `jsonschema`), so Foxglove Studio plots the series columns. The
@@ -49,6 +50,7 @@ mod read;
 mod records;
 mod recover;
 mod scan;
+pub mod scene;
 mod schema;
 #[cfg(test)]
 mod testutil;
@@ -81,6 +83,14 @@ pub const SERIES_PREFIX: &str = "/series/";
 pub const MESSAGE_ENCODING: &str = "json";
 /// Schema encoding of every schema.
 pub const SCHEMA_ENCODING: &str = "jsonschema";
+
+/// Prefix of the scene topics: `/scene/<node id>`.
+pub const SCENE_PREFIX: &str = "/scene/";
+
+/// Topic of a node's scene messages.
+pub fn scene_topic(node_id: &str) -> String {
+    format!("{SCENE_PREFIX}{node_id}")
+}
 
 /// Topic of a node's artifact.
 pub fn artifact_topic(node_id: &str) -> String {

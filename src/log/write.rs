@@ -24,6 +24,7 @@ use mcap::{Attachment, Compression, WriteOptions, Writer};
 
 use super::foxglove::foxglove_schema;
 use super::ids::{ChannelIds, NODES_CHANNEL};
+use super::scene;
 use super::schema::{self, RowEncoder};
 use super::{
     artifact_topic, series_topic, LogError, NodeRecord, RunMeta, Series, MESSAGE_ENCODING,
@@ -173,6 +174,24 @@ impl RunLogWriter {
         self.message(NODES_CHANNEL, t, &record)?;
         self.logged.insert(node.id.clone());
         self.flush()
+    }
+
+    /// Writes one `foxglove.SceneUpdate` message (a JSON object, see
+    /// `scene.rs`) on `/scene/<node id>`, registering the channel on first
+    /// use. Called while the node computes, so its messages precede its
+    /// `/nodes` record; they reach the disk with the next flushed chunk.
+    pub fn scene(&mut self, node_id: &str, json: &[u8]) -> Result<(), LogError> {
+        self.ids.check_planned(node_id)?;
+        check_json_object(json).map_err(|reason| LogError::InvalidNode {
+            node: node_id.to_string(),
+            reason: format!("scene message: {reason}"),
+        })?;
+        let id = self.ids.scene(node_id)?;
+        let meta = BTreeMap::from([("node".to_string(), node_id.to_string())]);
+        let topic = super::scene_topic(node_id);
+        self.register(id, scene::SCHEMA_NAME, scene::schema_bytes(), &topic, meta)?;
+        let t = self.clock.next();
+        self.message(id, t, json)
     }
 
     /// Writes the summary (schemas, channels, statistics, chunk, attachment

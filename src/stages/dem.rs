@@ -1,6 +1,10 @@
 //! Adapters of the specimen-scale stages: `dem.pack`, `dem.freeze`,
 //! `dem.ucs` and `dem.calibrate` (whose trials are cached `dem.ucs` runs).
 
+mod observer;
+mod outputs;
+mod scene;
+
 use std::sync::Arc;
 
 use frostrock_dem::{
@@ -13,6 +17,8 @@ use super::notes_block;
 use crate::artifact::Artifact;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
 use crate::stage::{series, Ctx, InputSpec, Inputs, Series, StageError, TypedStage};
+use observer::RunnerObserver;
+pub use outputs::{Snapshots, WithOutputs};
 
 fn err(e: DemError) -> StageError {
     match e {
@@ -50,19 +56,20 @@ impl TypedStage for Pack {
         doc: "a pore state: when connected, its porosity and degree of saturation set the water particle share",
     }];
     const USES_SEED: bool = true;
-    type Params = PackParams;
+    type Params = WithOutputs<PackParams>;
     type Output = Specimen;
     const OUTPUT: &'static str = "Specimen";
-    fn validate(p: &PackParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
+    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
+        p.params.validate().map_err(|e| (e.field, e.message))
     }
-    fn run(p: &PackParams, inputs: &Inputs, ctx: &Ctx) -> Result<Specimen, StageError> {
-        let mut p = p.clone();
+    fn run(p: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<Specimen, StageError> {
+        let mut pp = p.params.clone();
         if let Some(state) = inputs.optional::<FreezeState>("pore")? {
-            p.rock_porosity = state.porosity;
-            p.saturation = state.degree_of_saturation;
+            pp.rock_porosity = state.porosity;
+            pp.saturation = state.degree_of_saturation;
         }
-        dem::pack(&p, ctx.seed, &mut ()).map_err(err)
+        let mut obs = RunnerObserver::new(ctx.sink, p.vtk, p.scene);
+        dem::pack(&pp, ctx.seed, &mut obs).map_err(err)
     }
     fn report(outputs: &[(String, Arc<Specimen>)]) -> Vec<Section> {
         let rows = outputs
@@ -126,15 +133,15 @@ impl TypedStage for Freeze {
             doc: "pore states across temperature: when connected, the path is their temperatures (warm to cold, below the start) with their ice fractions and expansions",
         },
     ];
-    type Params = FreezeParams;
+    type Params = WithOutputs<FreezeParams>;
     type Output = FrozenSpecimen;
     const OUTPUT: &'static str = "FrozenSpecimen";
-    fn validate(p: &FreezeParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
+    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
+        p.params.validate().map_err(|e| (e.field, e.message))
     }
-    fn run(p: &FreezeParams, inputs: &Inputs, _: &Ctx) -> Result<FrozenSpecimen, StageError> {
+    fn run(w: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<FrozenSpecimen, StageError> {
         let spec = inputs.one::<Specimen>("specimen")?;
-        let mut p = p.clone();
+        let mut p = w.params.clone();
         if let Ok(states) = inputs.many::<FreezeState>("pore_states") {
             let mut path: Vec<PathPoint> = states
                 .iter()
@@ -156,7 +163,8 @@ impl TypedStage for Freeze {
             p.validate()
                 .map_err(|e| StageError::BadInput(format!("the path from pore_states: {e}")))?;
         }
-        dem::freeze(&p, &spec, &mut ()).map_err(err)
+        let mut obs = RunnerObserver::new(ctx.sink, w.vtk, w.scene);
+        dem::freeze(&p, &spec, &mut obs).map_err(err)
     }
     fn series(f: &FrozenSpecimen) -> Vec<Series> {
         let t: Vec<f64> = f.steps.iter().map(|s| s.temperature_c).collect();
@@ -236,15 +244,16 @@ impl TypedStage for Ucs {
         optional: false,
         doc: "a packed or frozen specimen",
     }];
-    type Params = UcsParams;
+    type Params = WithOutputs<UcsParams>;
     type Output = UcsResult;
     const OUTPUT: &'static str = "UcsResult";
-    fn validate(p: &UcsParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
+    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
+        p.params.validate().map_err(|e| (e.field, e.message))
     }
-    fn run(p: &UcsParams, inputs: &Inputs, _: &Ctx) -> Result<UcsResult, StageError> {
+    fn run(p: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<UcsResult, StageError> {
         let spec = specimen_input(inputs, "specimen")?;
-        dem::ucs(p, &spec, &mut ()).map_err(err)
+        let mut obs = RunnerObserver::new(ctx.sink, p.vtk, p.scene);
+        dem::ucs(&p.params, &spec, &mut obs).map_err(err)
     }
     fn series(r: &UcsResult) -> Vec<Series> {
         let c = &r.curve;
@@ -402,7 +411,11 @@ impl TypedStage for Calibrate {
                         &canonical,
                         &[("specimen", &spec_hash)],
                         &mut || {
-                            let r = dem::ucs(&ucs, &spec, &mut ()).map_err(err)?;
+                            let mut obs = RunnerObserver::progress_only(
+                                ctx.sink,
+                                format!("trial {}: ", history.len() + 1),
+                            );
+                            let r = dem::ucs(&ucs, &spec, &mut obs).map_err(err)?;
                             Artifact::from_value(Ucs::OUTPUT, r).map_err(StageError::Failed)
                         },
                     )?;

@@ -1,7 +1,10 @@
 //! VTK legacy (ASCII) writers for ParaView: particles (phase, radius,
 //! temperature, velocity, stress), bonds as lines (status, normal force) and
 //! cracks as points (mode, time, normal). Pure: they return the file text;
-//! the runner writes the files.
+//! the runner writes the files. [`xml`] writes the same as VTK XML (`.vtp`)
+//! with a `.pvd` collection, which ParaView animates as a time series.
+
+pub mod xml;
 
 use crate::observer::Snapshot;
 use crate::particles::Phase;

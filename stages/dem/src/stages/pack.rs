@@ -47,6 +47,16 @@ pub const DEFAULT_BOND_GAP_FRACTION: f64 = 0.02;
 /// Default radius-expansion steps.
 pub const DEFAULT_EXPANSION_STEPS: u64 = 3000;
 
+/// A named material set of the brief, chosen instead of writing the `material` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MaterialPreset {
+    /// [`MaterialParams::brief_saturated`] (rock-rock bond 9.0 GPa, 40 MPa).
+    BriefSaturated,
+    /// [`MaterialParams::brief_dry`] (rock-rock bond 4.23 GPa, 80 MPa).
+    BriefDry,
+}
+
 /// What to do when a requested count and radii cannot fit the cylinder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -101,8 +111,12 @@ pub struct PackParams {
     /// Radius-expansion steps (default [`DEFAULT_EXPANSION_STEPS`]). Range [100, 1e6].
     #[schemars(range(min = 100, max = 1000000))]
     pub expansion_steps: u64,
-    /// Material (default: the brief's saturated calibration).
+    /// Material (default: the brief's saturated calibration); ignored when
+    /// `material_preset` is given.
     pub material: MaterialParams,
+    /// A named material set (`brief_saturated` or `brief_dry`) that replaces
+    /// `material` (default: none, `material` is used).
+    pub material_preset: Option<MaterialPreset>,
 }
 
 impl Default for PackParams {
@@ -123,6 +137,7 @@ impl Default for PackParams {
             bond_gap_fraction: DEFAULT_BOND_GAP_FRACTION,
             expansion_steps: DEFAULT_EXPANSION_STEPS,
             material: MaterialParams::default(),
+            material_preset: None,
         }
     }
 }
@@ -179,6 +194,15 @@ impl PackParams {
             ));
         }
         self.material.validate("material")
+    }
+
+    /// The material the packing uses: the preset's when one is named, else `material`.
+    pub fn effective_material(&self) -> MaterialParams {
+        match self.material_preset {
+            Some(MaterialPreset::BriefSaturated) => MaterialParams::brief_saturated(),
+            Some(MaterialPreset::BriefDry) => MaterialParams::brief_dry(),
+            None => self.material.clone(),
+        }
     }
 
     /// The cylinder in SI.
@@ -261,7 +285,8 @@ pub fn pack(
     let (nr, nw, scale) = plan_counts(params, &mut notes)?;
     let cyl = params.cylinder();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let m = &params.material;
+    let material = params.effective_material();
+    let m = &material;
     let mut parts = ParticleSet::default();
     let total = nr + nw;
     // Interleave phases in a seeded order so that water is spread evenly.
@@ -414,7 +439,33 @@ pub fn pack(
             if radius_factor > 1.0 { "too loose" } else { "too dense" }
         ));
     }
-    finish(s, params, cyl, scale * radius_factor, p_now, notes)
+    let stress = if obs.wants_snapshots() {
+        crate::solver::measure::particle_stress_pa(&s)
+    } else {
+        Vec::new()
+    };
+    let times = s.times.clone();
+    let time_s = s.time_s;
+    let spec = finish(
+        s,
+        params,
+        &material,
+        cyl,
+        scale * radius_factor,
+        p_now,
+        notes,
+    )?;
+    if obs.wants_snapshots() {
+        let snap = crate::observer::Snapshot {
+            particles: &spec.particles,
+            bonds: &spec.bonds,
+            cracks: &[],
+            stress_pa: &stress,
+        };
+        obs.snapshot("dem.pack", time_s, &snap);
+    }
+    obs.phase_times("dem.pack", &times);
+    Ok(spec)
 }
 
 /// Σ over touching contacts of k_n·d², N·m (the servo's stiffness moment).
@@ -441,6 +492,7 @@ fn stiffness_moment(s: &Solver) -> f64 {
 fn finish(
     s: Solver,
     params: &PackParams,
+    material: &MaterialParams,
     cyl: Cylinder,
     scale: f64,
     p_now: f64,
@@ -451,15 +503,15 @@ fn finish(
     // The packed radii become the reference radii; masses follow the final size.
     for i in 0..parts.len() {
         let rho = match parts.phase[i] {
-            Phase::Rock => params.material.rock.density_kg_m3,
-            Phase::Water => params.material.water.density_kg_m3,
+            Phase::Rock => material.rock.density_kg_m3,
+            Phase::Water => material.water.density_kg_m3,
         };
         parts.reference_radius_m[i] = parts.radius_m[i];
         parts.mass_kg[i] = rho * sphere_volume(parts.radius_m[i]);
         parts.velocity_m_per_s[i] = Vec3::ZERO;
         parts.angular_velocity_rad_per_s[i] = Vec3::ZERO;
     }
-    let bonds = install_bonds(&parts, &params.material, params.bond_gap_fraction);
+    let bonds = install_bonds(&parts, material, params.bond_gap_fraction);
     let report = report(&parts, &bonds, &cyl, scale, p_now, steps);
     if report.floater_count > 0 {
         notes.push(format!(
@@ -471,7 +523,7 @@ fn finish(
         cylinder: cyl,
         particles: parts,
         bonds,
-        material: params.material.clone(),
+        material: material.clone(),
         ice_fraction: 0.0,
         report,
         notes,
