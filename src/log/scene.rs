@@ -57,7 +57,15 @@ pub fn schema() -> Value {
     let num = json!({ "type": "number" });
     let int = json!({ "type": "integer" });
     let string = json!({ "type": "string" });
-    let obj = |props: Value| json!({ "type": "object", "properties": props });
+    // Every field required, as in Foxglove's own schema (its `required` lists
+    // name every field of these types), so a validator catches a missing one.
+    let obj = |props: Value| {
+        let required: Vec<String> = props
+            .as_object()
+            .map(|m| m.keys().cloned().collect())
+            .unwrap_or_default();
+        json!({ "type": "object", "properties": props, "required": required })
+    };
     let time = obj(json!({ "sec": int, "nsec": int }));
     let vec3 = obj(json!({ "x": num, "y": num, "z": num }));
     let quat = obj(json!({ "x": num, "y": num, "z": num, "w": num }));

@@ -22,7 +22,12 @@ log cut short by a killed run looks until `frostrock recover` rewrites it.
 `--linear` reads the data section from the start instead (no summary needed)
 and, on a file cut short, reports what precedes the cut with "truncated": true.
 
-Usage: read_mcap.py FILE [--topic TOPIC] [--linear]
+Usage: read_mcap.py FILE [--topic TOPIC] [--linear] [--validate TOPIC]...
+
+`--validate TOPIC` (repeatable) checks every message of TOPIC against its
+channel's JSON Schema (types, properties, required keys, array items; the
+subset our schemas use) and adds "validated": {topic: {"schema": name,
+"messages": n, "errors": [first errors]}} to the output.
 Needs: pip install mcap   (zstd chunks need the `zstandard` package it pulls in)
 """
 
@@ -131,12 +136,63 @@ def summarise(path, topic=None, linear=False):
         return out
 
 
+def schema_errors(value, schema, path="$"):
+    """Errors of `value` against `schema` (type, properties, required, items)."""
+    kinds = {
+        "object": dict,
+        "array": list,
+        "string": str,
+        "boolean": bool,
+        "integer": int,
+        "number": (int, float),
+    }
+    errors = []
+    t = schema.get("type")
+    if t is not None:
+        ok = isinstance(value, kinds[t]) and not (t in ("integer", "number") and isinstance(value, bool))
+        if not ok:
+            return [f"{path}: {type(value).__name__} is not {t}"]
+    if isinstance(value, dict):
+        for key in schema.get("required", []):
+            if key not in value:
+                errors.append(f"{path}: missing {key}")
+        props = schema.get("properties", {})
+        for key, v in value.items():
+            if key in props:
+                errors.extend(schema_errors(v, props[key], f"{path}.{key}"))
+    if isinstance(value, list) and "items" in schema:
+        for i, v in enumerate(value):
+            errors.extend(schema_errors(v, schema["items"], f"{path}[{i}]"))
+    return errors
+
+
+def validate(path, topics):
+    """{topic: {"schema", "messages", "errors"}} for each topic in `topics`."""
+    from mcap.reader import make_reader
+
+    out = {t: {"schema": "", "messages": 0, "errors": []} for t in topics}
+    with open(path, "rb") as f:
+        for schema, channel, message in make_reader(f).iter_messages(topics=list(topics)):
+            entry = out[channel.topic]
+            entry["schema"] = schema.name
+            entry["messages"] += 1
+            errs = schema_errors(json.loads(message.data), json.loads(schema.data))
+            entry["errors"].extend(errs[: max(0, 10 - len(entry["errors"]))])
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("file")
     parser.add_argument("--topic", help="also print the decoded messages of this topic")
     parser.add_argument(
         "--linear", action="store_true", help="read the data section, not the summary"
+    )
+    parser.add_argument(
+        "--validate",
+        action="append",
+        default=[],
+        help="check every message of this topic against its JSON Schema",
     )
     args = parser.parse_args()
     try:
@@ -146,6 +202,8 @@ def main():
         return 3
     try:
         out = summarise(args.file, args.topic, args.linear)
+        if args.validate:
+            out["validated"] = validate(args.file, args.validate)
     except Exception as e:  # noqa: BLE001 - any reader failure is reported, not raised
         print(json.dumps({"error": f"{type(e).__name__}: {e}"}), file=sys.stderr)
         return 1
