@@ -293,11 +293,7 @@ fn bond_force(
             Some(e)
         }
         BondPart::Carries(f, m) => {
-            *out = PairOut {
-                force_n: f,
-                torque_first: pg.ai.cross(-f) - m,
-                torque_second: pg.aj.cross(f) + m,
-            };
+            *out = pg.output(f, m);
             None
         }
     }
@@ -341,12 +337,16 @@ pub(crate) fn bond_part(
     rec.twist_moment_n_m = mt_new;
     rec.bending_moment_n_m = mb_new;
     let sigma_n = fn_new * g.inv_area;
-    let sigma = sigma_n + beta * mb_new.norm() * g.r_over_i;
-    let tau = fs_new.norm() * g.inv_area + beta * mt_new.abs() * g.r_over_j;
-    let tau_c = g.cohesion_pa - sigma_n * g.tan_phi;
-    let status = if sigma >= g.tensile_pa {
+    // σ̄ = σ̄_n + β̄·|M̄_b|·R̄/Ī ≥ σ̄_c and τ̄ = |F̄_s|/Ā + β̄·|M̄_t|·R̄/J̄ ≥ τ̄_c, each
+    // tested as "the norm term reaches the rest" on squares (no square root).
+    let a = g.tensile_pa - sigma_n;
+    let bm = beta * g.r_over_i;
+    let tensile = a <= 0.0 || bm * bm * mb_new.norm2() >= a * a;
+    let b = g.cohesion_pa - sigma_n * g.tan_phi - beta * mt_new.abs() * g.r_over_j;
+    let shear = b <= 0.0 || g.inv_area * g.inv_area * fs_new.norm2() >= b * b;
+    let status = if tensile {
         BondStatus::BrokenTensile
-    } else if tau >= tau_c {
+    } else if shear {
         BondStatus::BrokenShear
     } else {
         // Force on the second particle: the tensile normal force pulls it back.

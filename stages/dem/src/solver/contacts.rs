@@ -7,6 +7,7 @@
 //! F_s ← F_s − k_s·Δu_s, rotated into the current contact plane each step,
 //! and capped by Coulomb friction |F_s| ≤ μ·F_n.
 
+use super::pairs::SideOut;
 use super::par::Adjacency;
 use crate::material::PairTable;
 use crate::particles::{PairKind, ParticleSet};
@@ -34,9 +35,10 @@ pub struct ContactSet {
     pub shear_n: Vec<Vec3>,
     /// Normal force magnitude of the last step, N (0 when not touching).
     pub normal_n: Vec<f64>,
-    /// Per-pair output of the last step: the contact force plus, on a bonded
-    /// pair, the parallel-bond force and moment (the solver's fused pass).
-    pub out: Vec<PairOut>,
+    /// Per-pair second-side output of the last step: the contact force plus,
+    /// on a bonded pair, the parallel-bond force, and the torque on the
+    /// second particle (the solver's fused pass, [`super::pairs`]).
+    pub out: Vec<SideOut>,
     /// Per-particle adjacency into `pairs`.
     pub adjacency: Adjacency,
     /// Per pair [k_n (N/m), k_s (N/m), μ], from the radii and pair table of
@@ -92,7 +94,7 @@ impl ContactSet {
         }
         self.adjacency = Adjacency::build(n_particles, &pairs);
         self.normal_n = vec![0.0; pairs.len()];
-        self.out = vec![PairOut::default(); pairs.len()];
+        self.out = vec![SideOut::default(); pairs.len()];
         self.shear_n = shear;
         self.pairs = pairs;
     }
@@ -176,19 +178,24 @@ pub(crate) fn contact_open(coef: &[f64; 3], shear: &mut Vec3, fnorm: &mut f64, l
 }
 
 /// Kinematics of a pair `[i, j]` at the current state: unit normal from the
-/// first to the second particle, surface gap, contact-point arms (from each
-/// centre to the mid-gap point), relative velocity of the contact points
-/// (second minus first) and its normal and tangential parts.
+/// first to the second particle, surface gap, contact-point arm lengths
+/// (from each centre to the mid-gap point: a_i = l_i·n, a_j = −l_j·n),
+/// relative velocity of the contact points (second minus first) and its
+/// normal and tangential parts.
+///
+/// With the arms along n, v_rel = v_j − v_i − (l_j·ω_j + l_i·ω_i) × n and
+/// the pair torques are −l_i·(n × F) − M and −l_j·(n × F) + M (one cross
+/// product each instead of two).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PairGeometry {
     /// Unit normal (0, 0, 1 when the centres coincide).
     pub n: Vec3,
     /// Surface gap d − R1 − R2, m (negative = overlap).
     pub gap: f64,
-    /// Arm of the first particle, m.
-    pub ai: Vec3,
-    /// Arm of the second particle, m.
-    pub aj: Vec3,
+    /// Arm length of the first particle l_i = R_i + gap/2, m.
+    pub li: f64,
+    /// Arm length of the second particle l_j = R_j + gap/2, m.
+    pub lj: f64,
     /// Normal relative velocity, m/s.
     pub vn: f64,
     /// Tangential relative velocity, m/s.
@@ -207,19 +214,29 @@ impl PairGeometry {
         };
         let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
         let gap = dist - ri - rj;
-        let ai = n * (ri + 0.5 * gap);
-        let aj = n * -(rj + 0.5 * gap);
-        let wi = p.angular_velocity_rad_per_s[i];
-        let wj = p.angular_velocity_rad_per_s[j];
-        let vrel = (p.velocity_m_per_s[j] + wj.cross(aj)) - (p.velocity_m_per_s[i] + wi.cross(ai));
+        let li = ri + 0.5 * gap;
+        let lj = rj + 0.5 * gap;
+        let w = p.angular_velocity_rad_per_s[j] * lj + p.angular_velocity_rad_per_s[i] * li;
+        let vrel = p.velocity_m_per_s[j] - p.velocity_m_per_s[i] - w.cross(n);
         let vn = vrel.dot(n);
         PairGeometry {
             n,
             gap,
-            ai,
-            aj,
+            li,
+            lj,
             vn,
             vs: vrel - n * vn,
+        }
+    }
+
+    /// Pair output for force `f` and moment `m` on the second particle.
+    #[inline(always)]
+    pub fn output(&self, f: Vec3, m: Vec3) -> PairOut {
+        let c = self.n.cross(f);
+        PairOut {
+            force_n: f,
+            torque_first: c * -self.li - m,
+            torque_second: c * -self.lj + m,
         }
     }
 }

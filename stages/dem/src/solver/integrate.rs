@@ -7,8 +7,7 @@
 //! Local damping (Cundall; Potyondy & Cundall 2004 eq. 4): F_d = −α·|F|·sign(v)
 //! per component, α = 0.7 by default.
 
-use super::contacts::PairOut;
-use super::pairs::PairLinks;
+use super::pairs::{PairLinks, SideOut};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -63,8 +62,8 @@ impl IntegrateFlags {
 
 /// Inputs of one integration step.
 pub struct IntegrateInput<'a> {
-    /// Pair links and the fused pair outputs.
-    pub pairs: (&'a PairLinks, &'a [PairOut]),
+    /// Pair links, the second-side pair outputs and the first-side sums.
+    pub pairs: (&'a PairLinks, &'a [SideOut], &'a [[Vec3; 2]]),
     /// External (wall) force per particle, N.
     pub ext_force: &'a [Vec3],
     /// Time step, s.
@@ -106,7 +105,9 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                 let i = base + k;
                 let mut f = inp.ext_force[i];
                 let mut t = Vec3::ZERO;
-                inp.pairs.0.gather(inp.pairs.1, i, &mut f, &mut t);
+                inp.pairs
+                    .0
+                    .gather(inp.pairs.1, &inp.pairs.2[i], i, &mut f, &mut t);
                 *fout = f;
                 let m = mass[i] * inp.mass_scale;
                 let inertia = 0.4 * m * rref[i] * rref[i];

@@ -202,6 +202,7 @@ pub struct Solver {
     dissipation: Dissipation,
     verlet: VerletList,
     links: PairLinks,
+    first: Vec<[Vec3; 2]>,
     wall_ref: Vec<Vec3>,
     force: Vec<Vec3>,
     ext_force: Vec<Vec3>,
@@ -233,6 +234,7 @@ impl Solver {
         let mut s = Solver {
             verlet: VerletList::new(config.skin_m),
             links: PairLinks::default(),
+            first: vec![[Vec3::ZERO; 2]; n],
             wall_ref: Vec::new(),
             force: vec![Vec3::ZERO; n],
             ext_force: vec![Vec3::ZERO; n],
@@ -342,6 +344,7 @@ impl Solver {
             },
             pairs::PairState {
                 out: &mut c.out,
+                first: &mut self.first,
                 shear: &mut c.shear_n,
                 normal: &mut c.normal_n,
                 records: &mut self.bonds.records,
@@ -363,7 +366,7 @@ impl Solver {
         }
         let t4 = Instant::now();
         let inp = integrate::IntegrateInput {
-            pairs: (&self.links, &self.contacts.out),
+            pairs: (&self.links, &self.contacts.out, &self.first),
             ext_force: &self.ext_force,
             dt_s: self.dt_s,
             damping: self.config.damping,

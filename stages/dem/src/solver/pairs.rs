@@ -1,26 +1,38 @@
 //! The fused pair pass: one loop over the candidate pairs (the Verlet list
 //! merged with the intact bonds) computes, per pair, the kinematics once and
 //! from them the linear contact ([`super::contacts`]) and the parallel bond
-//! ([`super::bonds`]), and writes one combined output per pair. The gather
-//! then reads one output per neighbour instead of two.
+//! ([`super::bonds`]).
 //!
-//! Layout: pairs are sorted `[i, j]` (i < j) and bonds are sorted by their
-//! ends, so the bonds a chunk of pairs refers to form one contiguous range
-//! of the bond records: each parallel chunk gets its own mutable slice of
-//! records (no shared writes, no atomics). The pairs of particle i where it
-//! is the first particle are the contiguous range `first_start[i]..first_start[i+1]`,
-//! those where it is the second are listed in `second` in pair order, so a
-//! gather visits them in pair order (second-side pairs, then first-side).
+//! Layout: pairs are sorted `[i, j]` (i < j), so the pairs of particle i as
+//! first particle are the contiguous range `first_start[i]..first_start[i+1]`;
+//! bonds are sorted by their ends, so the bonds of a range of first particles
+//! are a contiguous range of the records. Work is cut into chunks of whole
+//! first particles (≥ [`STEP_CHUNK`] pairs each, fixed by the pair list, not
+//! by the thread count); each chunk owns its pairs' state, its bond records
+//! and its particles' first-side sums (no shared writes, no atomics).
+//! The first-side force and torque of each particle are summed in the pass
+//! (in pair order); only the second-side share is stored per pair
+//! ([`SideOut`]) and gathered in the integrate pass, over the pairs where the
+//! particle is second (listed in `second`, in pair order).
 //!
-//! Determinism: chunks of [`STEP_CHUNK`] pairs; per-chunk loss sums and
-//! break lists are folded in chunk order.
+//! Determinism: per-chunk loss sums and break lists are folded in chunk order.
 
 use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus};
-use super::contacts::{contact_open, contact_part, PairGeometry, PairOut};
+use super::contacts::{contact_open, contact_part, PairGeometry};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
+
+/// What a pair exerts on its second particle: force, N, and torque, N·m
+/// (the first particle gets −force and a torque summed in the pass).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SideOut {
+    /// Force on the second particle (contact plus bond), N.
+    pub force_n: Vec3,
+    /// Torque on the second particle, N·m.
+    pub torque_second: Vec3,
+}
 
 /// "No bond" marker in [`PairLinks::bond_of`].
 pub const NO_BOND: u32 = u32::MAX;
@@ -30,8 +42,10 @@ pub const NO_BOND: u32 = u32::MAX;
 pub struct PairLinks {
     /// Bond record index of each pair, or [`NO_BOND`].
     pub bond_of: Vec<u32>,
-    /// Bond records of pair chunk c: `bond_split[c]..bond_split[c+1]`.
-    pub bond_split: Vec<u32>,
+    /// First particles of chunk c: `chunk_particle[c]..chunk_particle[c+1]`.
+    pub chunk_particle: Vec<u32>,
+    /// Bond records of chunk c: `chunk_bond[c]..chunk_bond[c+1]`.
+    pub chunk_bond: Vec<u32>,
     /// Pairs with particle i first: `first_start[i]..first_start[i+1]`.
     pub first_start: Vec<u32>,
     /// Pairs with particle i second: `second[second_start[i]..second_start[i+1]]`.
@@ -79,16 +93,6 @@ impl PairLinks {
                 bond_of[k] = b as u32;
             }
         }
-        let chunks = pairs.len().div_ceil(STEP_CHUNK);
-        let mut bond_split = Vec::with_capacity(chunks + 1);
-        for c in 0..chunks {
-            let first = pairs[c * STEP_CHUNK];
-            bond_split.push(bonds.partition_point(|r| r.ends < first) as u32);
-        }
-        bond_split.push(bonds.len() as u32);
-        if let Some(s) = bond_split.first_mut() {
-            *s = 0;
-        }
         let mut first_start = vec![0u32; n + 1];
         let mut second_start = vec![0u32; n + 1];
         for p in pairs {
@@ -99,6 +103,26 @@ impl PairLinks {
             first_start[i + 1] += first_start[i];
             second_start[i + 1] += second_start[i];
         }
+        let mut chunk_particle = vec![0u32];
+        let mut last = 0u32;
+        for i in 0..n {
+            if first_start[i + 1] - first_start[last as usize] >= STEP_CHUNK as u32 {
+                last = i as u32 + 1;
+                chunk_particle.push(last);
+            }
+        }
+        if last as usize != n {
+            chunk_particle.push(n as u32);
+        }
+        let chunk_bond = chunk_particle
+            .iter()
+            .enumerate()
+            .map(|(c, &i)| match c {
+                0 => 0,
+                _ if i as usize == n => bonds.len() as u32,
+                _ => bonds.partition_point(|r| r.ends[0] < i) as u32,
+            })
+            .collect();
         let mut fill = second_start.clone();
         let mut second = vec![0u32; pairs.len()];
         for (k, p) in pairs.iter().enumerate() {
@@ -108,27 +132,38 @@ impl PairLinks {
         }
         PairLinks {
             bond_of,
-            bond_split,
+            chunk_particle,
+            chunk_bond,
             first_start,
             second_start,
             second,
         }
     }
 
-    /// Sum the pair outputs on particle `i` into force `f` and torque `t`, in pair order.
+    /// Sum the second-side outputs on particle `i` into force `f` and
+    /// torque `t` (in pair order), then add its first-side sums `first`.
     #[inline(always)]
-    pub fn gather(&self, out: &[PairOut], i: usize, f: &mut Vec3, t: &mut Vec3) {
+    pub fn gather(&self, out: &[SideOut], first: &[Vec3; 2], i: usize, f: &mut Vec3, t: &mut Vec3) {
         let s = &self.second[self.second_start[i] as usize..self.second_start[i + 1] as usize];
         for &k in s {
             let o = &out[k as usize];
             *f += o.force_n;
             *t += o.torque_second;
         }
-        for o in &out[self.first_start[i] as usize..self.first_start[i + 1] as usize] {
-            *f -= o.force_n;
-            *t += o.torque_first;
-        }
+        *f += first[0];
+        *t += first[1];
     }
+}
+
+/// Cut `v` into consecutive pieces at `bounds` (offsets, first 0, last v.len()).
+fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[u32]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len());
+    for w in bounds.windows(2) {
+        let (a, b) = std::mem::take(&mut v).split_at_mut((w[1] - w[0]) as usize);
+        out.push(a);
+        v = b;
+    }
+    out
 }
 
 /// What the fused pass found in one step.
@@ -144,8 +179,10 @@ pub struct PairStep {
 
 /// Mutable per-pair state the fused pass updates.
 pub struct PairState<'a> {
-    /// Per-pair output.
-    pub out: &'a mut [PairOut],
+    /// Per-pair second-side output.
+    pub out: &'a mut [SideOut],
+    /// Per-particle first-side sums [force, torque].
+    pub first: &'a mut [[Vec3; 2]],
     /// Contact shear history.
     pub shear: &'a mut [Vec3],
     /// Contact normal force.
@@ -173,45 +210,36 @@ pub struct PairInput<'a> {
 /// One step of contacts and bonds over all pairs (see the module doc).
 pub fn compute(p: &ParticleSet, inp: &PairInput, st: PairState) -> PairStep {
     let links = inp.links;
-    // Split the records into the per-chunk ranges.
-    let mut rest = st.records;
-    let mut rec_chunks = Vec::with_capacity(links.bond_split.len());
-    let mut at = 0u32;
-    for w in links.bond_split.windows(2) {
-        let (a, b) = std::mem::take(&mut rest).split_at_mut((w[1] - at) as usize);
-        debug_assert_eq!(w[0], at);
-        rec_chunks.push(a);
-        rest = b;
-        at = w[1];
-    }
-    let parts: Vec<PairStep> = st
-        .out
-        .par_chunks_mut(STEP_CHUNK)
-        .zip(st.shear.par_chunks_mut(STEP_CHUNK))
-        .zip(st.normal.par_chunks_mut(STEP_CHUNK))
-        .zip(rec_chunks.into_par_iter())
+    let pair_bounds: Vec<u32> = links
+        .chunk_particle
+        .iter()
+        .map(|&i| links.first_start[i as usize])
+        .collect();
+    let outs = split_at_bounds(st.out, &pair_bounds);
+    let shears = split_at_bounds(st.shear, &pair_bounds);
+    let normals = split_at_bounds(st.normal, &pair_bounds);
+    let recs = split_at_bounds(st.records, &links.chunk_bond);
+    let firsts = split_at_bounds(st.first, &links.chunk_particle);
+    let work: Vec<_> = outs
+        .into_iter()
+        .zip(shears)
+        .zip(normals)
+        .zip(recs)
+        .zip(firsts)
         .enumerate()
-        .map(|(c, (((out, shear), normal), recs))| {
-            let base = c * STEP_CHUNK;
-            let b0 = links.bond_split[c];
-            let mut acc = PairStep::default();
-            for (k, ((o, sh), fnorm)) in out
-                .iter_mut()
-                .zip(shear.iter_mut())
-                .zip(normal.iter_mut())
-                .enumerate()
-            {
-                let kk = base + k;
-                let b = links.bond_of[kk];
-                let bond = if b != NO_BOND {
-                    let r = &mut recs[(b - b0) as usize];
-                    (r.status == BondStatus::Intact).then_some((r, b))
-                } else {
-                    None
-                };
-                one_pair(p, inp, kk, bond, o, sh, fnorm, &mut acc);
-            }
-            acc
+        .collect();
+    let parts: Vec<PairStep> = work
+        .into_par_iter()
+        .map(|(c, ((((out, shear), normal), recs), first))| {
+            let mut ch = Chunk {
+                c,
+                out,
+                shear,
+                normal,
+                recs,
+                first,
+            };
+            run_chunk(p, inp, &mut ch)
         })
         .collect();
     let mut total = PairStep::default();
@@ -223,7 +251,81 @@ pub fn compute(p: &ParticleSet, inp: &PairInput, st: PairState) -> PairStep {
     total
 }
 
-/// Contact and (intact) bond of pair `k`.
+/// One chunk's mutable state.
+struct Chunk<'a> {
+    c: usize,
+    out: &'a mut [SideOut],
+    shear: &'a mut [Vec3],
+    normal: &'a mut [f64],
+    recs: &'a mut [BondRecord],
+    first: &'a mut [[Vec3; 2]],
+}
+
+/// Run one chunk, with AVX2 code generation where the CPU has it.
+///
+/// NOTE: AVX2 only changes the instruction encoding (three-operand VEX
+/// forms, wider moves): Rust never contracts a·b + c into an FMA and every
+/// operation stays IEEE-rounded, so both paths give the same bits.
+fn run_chunk(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { run_chunk_avx2(p, inp, ch) };
+        }
+    }
+    chunk_body(p, inp, ch)
+}
+
+/// [`chunk_body`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_chunk_avx2(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
+    chunk_body(p, inp, ch)
+}
+
+/// All pairs of the chunk's first particles, in pair order.
+#[inline(always)]
+fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
+    let links = inp.links;
+    let c = ch.c;
+    let (pa, pb) = (links.chunk_particle[c], links.chunk_particle[c + 1]);
+    let k0 = links.first_start[pa as usize] as usize;
+    let b0 = links.chunk_bond[c];
+    let mut acc = PairStep::default();
+    for (i, fi) in (pa as usize..pb as usize).zip(ch.first.iter_mut()) {
+        let (mut f, mut t) = (Vec3::ZERO, Vec3::ZERO);
+        for k in links.first_start[i] as usize..links.first_start[i + 1] as usize {
+            let b = links.bond_of[k];
+            let bond = if b != NO_BOND {
+                let r = &mut ch.recs[(b - b0) as usize];
+                (r.status == BondStatus::Intact).then_some((r, b))
+            } else {
+                None
+            };
+            let kl = k - k0;
+            if let Some((fk, tk)) = one_pair(
+                p,
+                inp,
+                k,
+                bond,
+                &mut ch.out[kl],
+                &mut ch.shear[kl],
+                &mut ch.normal[kl],
+                &mut acc,
+            ) {
+                f -= fk;
+                t += tk;
+            }
+        }
+        *fi = [f, t];
+    }
+    acc
+}
+
+/// Contact and (intact) bond of pair `k`: writes the second-side output and
+/// returns the force on the second particle and the torque on the first
+/// (None when the pair carries nothing).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn one_pair(
@@ -231,11 +333,11 @@ fn one_pair(
     inp: &PairInput,
     k: usize,
     bond: Option<(&mut BondRecord, u32)>,
-    out: &mut PairOut,
+    out: &mut SideOut,
     shear: &mut Vec3,
     fnorm: &mut f64,
     acc: &mut PairStep,
-) {
+) -> Option<(Vec3, Vec3)> {
     let [i, j] = inp.pairs[k];
     let (i, j) = (i as usize, j as usize);
     let d = p.position_m[j] - p.position_m[i];
@@ -244,11 +346,11 @@ fn one_pair(
     let touching = d2 < rr * rr && d2 != 0.0;
     let coef = &inp.coefficients[k];
     if !touching && bond.is_none() {
-        if *fnorm != 0.0 || *shear != Vec3::ZERO {
+        if *fnorm != 0.0 || *shear != Vec3::ZERO || out.force_n != Vec3::ZERO {
             contact_open(coef, shear, fnorm, &mut acc.friction_j);
-            *out = PairOut::default();
+            *out = SideOut::default();
         }
-        return;
+        return None;
     }
     let g = PairGeometry::new(p, i, j, d, d2);
     let mut f = if touching {
@@ -271,9 +373,134 @@ fn one_pair(
             }
         }
     }
-    *out = PairOut {
+    let o = g.output(f, m);
+    *out = SideOut {
         force_n: f,
-        torque_first: g.ai.cross(-f) - m,
-        torque_second: g.aj.cross(f) + m,
+        torque_second: o.torque_second,
     };
+    Some((f, o.torque_first))
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::material::MaterialParams;
+    use crate::particles::Phase;
+    use crate::solver::{Solver, SolverConfig};
+
+    /// Run every chunk of the solver's current state through `f`, on copies
+    /// of the mutable state; return the bits of everything written.
+    fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) -> Vec<u64> {
+        let c = &s.contacts;
+        let (mut out, mut shear, mut normal) =
+            (c.out.clone(), c.shear_n.clone(), c.normal_n.clone());
+        let mut recs = s.bonds.records.clone();
+        let mut first = s.first.clone();
+        let inp = PairInput {
+            pairs: &c.pairs,
+            coefficients: &c.coefficients,
+            geometry: &s.bonds.geometry,
+            links: &s.links,
+            beta: s.table.moment_contribution,
+            dt_s: s.dt_s,
+        };
+        let l = &s.links;
+        let pb: Vec<u32> = l
+            .chunk_particle
+            .iter()
+            .map(|&i| l.first_start[i as usize])
+            .collect();
+        let outs = split_at_bounds(&mut out, &pb);
+        let shears = split_at_bounds(&mut shear, &pb);
+        let normals = split_at_bounds(&mut normal, &pb);
+        let rs = split_at_bounds(&mut recs, &l.chunk_bond);
+        let fs = split_at_bounds(&mut first, &l.chunk_particle);
+        let mut bits = Vec::new();
+        for (c, ((((out, shear), normal), recs), first)) in outs
+            .into_iter()
+            .zip(shears)
+            .zip(normals)
+            .zip(rs)
+            .zip(fs)
+            .enumerate()
+        {
+            let mut ch = Chunk {
+                c,
+                out,
+                shear,
+                normal,
+                recs,
+                first,
+            };
+            let st = f(&s.particles, &inp, &mut ch);
+            bits.push(st.friction_j.to_bits());
+            bits.push(st.broken_bond_j.to_bits());
+            bits.extend(st.broken.iter().map(|&b| b as u64));
+        }
+        for o in &out {
+            bits.extend([o.force_n.x, o.torque_second.y].map(f64::to_bits));
+        }
+        for fi in &first {
+            bits.extend([fi[0].z, fi[1].x].map(f64::to_bits));
+        }
+        for r in &recs {
+            bits.extend(
+                [r.normal_force_n, r.shear_force_n.y, r.bending_moment_n_m.z].map(f64::to_bits),
+            );
+        }
+        bits
+    }
+
+    #[test]
+    fn avx2_and_generic_chunk_code_give_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: only the generic path exists");
+            return;
+        }
+        let mut p = ParticleSet::default();
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 14;
+        let mut bonds = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    let x = Vec3::new(i as f64, j as f64, k as f64) * 1.95e-3;
+                    p.push(
+                        x + Vec3::new(rnd(), rnd(), rnd()) * 4e-5,
+                        1e-3,
+                        2600.0,
+                        Phase::Rock,
+                        293.15,
+                    );
+                    let id = ((i * n + j) * n + k) as u32;
+                    if k + 1 < n {
+                        bonds.push(BondRecord::new(id, id + 1));
+                    }
+                    if j + 1 < n {
+                        bonds.push(BondRecord::new(id, id + n as u32));
+                    }
+                }
+            }
+        }
+        for v in p.velocity_m_per_s.iter_mut() {
+            *v = Vec3::new(rnd(), rnd(), rnd()) * 2.0;
+        }
+        let mut m = MaterialParams::default();
+        m.rock_rock.bond_tensile_strength_mpa = 5.0;
+        let cfg = SolverConfig::for_particles(&p);
+        let mut s = Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap();
+        for _ in 0..20 {
+            s.step().unwrap();
+        }
+        assert!(s.links.chunk_particle.len() > 3, "several chunks");
+        let generic = run_all(&s, chunk_body);
+        let avx2 = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
+        assert_eq!(generic, avx2);
+    }
 }
