@@ -18,12 +18,24 @@ use crate::stage::{Ctx, InputSpec, Inputs, StageError, TypedStage};
 pub struct Advise;
 
 /// The value of `key` in a fan-in label `a=1,b=x`.
-fn label_value<'a>(label: &'a str, key: &str) -> Option<&'a str> {
+pub(crate) fn label_value<'a>(label: &'a str, key: &str) -> Option<&'a str> {
     label
         .split(',')
         .filter_map(|kv| kv.split_once('='))
         .find(|(k, _)| k.trim() == key)
         .map(|(_, v)| v.trim())
+}
+
+/// ∫σ dε (trapezoid) of the three-wave curve from its start to the peak
+/// stress, J/m³ (None for an empty curve).
+pub fn energy_to_peak(t: &ProcessedTest) -> Option<f64> {
+    let (e, s) = (&t.curves.strain_3wave, &t.curves.stress_3wave_pa);
+    let n = e.len().min(s.len());
+    let peak = (0..n).max_by(|&a, &b| s[a].total_cmp(&s[b]))?;
+    let w: f64 = (1..=peak)
+        .map(|i| 0.5 * (s[i] + s[i - 1]) * (e[i] - e[i - 1]))
+        .sum();
+    w.is_finite().then_some(w)
 }
 
 /// The states from the three fan-ins, matched by label.
@@ -58,6 +70,7 @@ fn states(p: &AdviseParams, inputs: &Inputs) -> Result<Vec<StateInput>, StageErr
                 temperature_c,
                 water,
                 dynamic_strength_pa: t.summary.peak_stress_pa,
+                energy_to_peak_j_m3: energy_to_peak(t),
                 dynamic_modulus_pa: t.summary.dynamic_modulus_pa,
                 strain_rate_per_s: t.summary.mean_strain_rate_per_s,
                 incident_j: b.incident_j,
@@ -72,7 +85,7 @@ fn states(p: &AdviseParams, inputs: &Inputs) -> Result<Vec<StateInput>, StageErr
 impl TypedStage for Advise {
     const KIND: &'static str = "blast.advise";
     const VERSION: &'static str = "1";
-    const ABOUT: &'static str = "charge factor per rock state against a reference, Q/Q_ref = (D/D_ref)·(η_ref/η) with D = σ_d²/(2E_d), beside the study's -10 °C rule of thumb";
+    const ABOUT: &'static str = "charge factor per rock state against a reference, Q/Q_ref = (D/D_ref)·(η_ref/η) with D the energy density to the dynamic peak, beside the study's -10 °C rule of thumb";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec {
             name: "tests",
@@ -122,6 +135,9 @@ impl TypedStage for Advise {
                             .map(|e| format!("{:.2}", e * 1e-9))
                             .unwrap_or_else(|| "–".into()),
                         format!("{:.0}", st.strain_rate_per_s),
+                        st.energy_to_peak_j_m3
+                            .map(|e| format!("{:.3}", e * 1e-6))
+                            .unwrap_or_else(|| "–".into()),
                         format!("{:.3}", st.absorbed_fraction),
                         format!("{:.3}", s.demand_ratio),
                         s.coupling_ratio

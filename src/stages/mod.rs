@@ -43,6 +43,7 @@ impl Registry {
             Arc::new(Adapter::<study_compare::Fidelity>::default()),
             Arc::new(Adapter::<study::Rdif>::default()),
             Arc::new(Adapter::<blast::Advise>::default()),
+            Arc::new(Adapter::<study::summary::Summary>::default()),
         ];
         Registry { stages }
     }

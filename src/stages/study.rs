@@ -5,6 +5,10 @@
 
 use std::sync::Arc;
 
+pub mod brief;
+pub mod summary;
+mod summary_report;
+
 use frostrock_dem::{CalibrationResult, UcsResult};
 use frostrock_shpb::rdif::{self, RdifParams, RdifResult};
 use frostrock_shpb::signal::ProcessedTest;

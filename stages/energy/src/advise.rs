@@ -13,7 +13,10 @@
 //!
 //! `η_s·e·Q_s / D_s = η_ref·e·Q_ref / D_ref  ⇒  Q_s/Q_ref = (D_s/D_ref)·(η_ref/η_s)`.
 //!
-//! Demand models: `strain_energy`, `D = σ_d²/(2·E_d)`, the uniaxial elastic
+//! Demand models: `energy_to_peak` (default), `D = ∫σ dε` from zero to the
+//! peak of the dynamic stress-strain curve, the energy per unit volume the
+//! specimen took up before it failed at that rate (measured, no modulus
+//! needed); `strain_energy`, `D = σ_d²/(2·E_d)`, the uniaxial elastic
 //! strain energy density at dynamic failure (the energy-based view of rock
 //! failure of Xie, Ju & Li, Chin. J. Rock Mech. Eng. 24(17), 2005);
 //! `strength`, `D ∝ σ_d` (powder
@@ -32,7 +35,8 @@
 //! The rule of thumb is relative to a design at the threshold: factor
 //! 0.80–0.85 colder than −10 °C, 1.08–1.10 warmer, 1 at it. Against a
 //! reference state other than the threshold it is divided by the rule's own
-//! factor at the reference (ranges combined worst case).
+//! factor at the reference (ranges combined worst case; 1 for a state on the
+//! reference's side of the threshold).
 
 use crate::error::{EnergyError, ParamError};
 use schemars::JsonSchema;
@@ -53,7 +57,9 @@ pub const DEFAULT_RULE_RAISE: [f64; 2] = [0.08, 0.10];
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DemandModel {
-    /// D = σ_d²/(2·E_d) (default).
+    /// D = ∫σ dε to the dynamic peak (default).
+    EnergyToPeak,
+    /// D = σ_d²/(2·E_d).
     StrainEnergy,
     /// D ∝ σ_d.
     Strength,
@@ -70,7 +76,7 @@ pub struct AdviseParams {
     pub reference_temperature_c: f64,
     /// Reference water state (default [`DEFAULT_REFERENCE_WATER`]).
     pub reference_water: String,
-    /// Demand model (default `strain_energy`).
+    /// Demand model (default `energy_to_peak`).
     pub demand: DemandModel,
     /// Rule-of-thumb threshold, °C (default [`DEFAULT_THRESHOLD_C`]). Range [−100, 100].
     #[schemars(range(min = -100.0, max = 100.0))]
@@ -90,7 +96,7 @@ impl Default for AdviseParams {
         AdviseParams {
             reference_temperature_c: DEFAULT_REFERENCE_TEMPERATURE_C,
             reference_water: DEFAULT_REFERENCE_WATER.into(),
-            demand: DemandModel::StrainEnergy,
+            demand: DemandModel::EnergyToPeak,
             threshold_c: DEFAULT_THRESHOLD_C,
             rule_cut: DEFAULT_RULE_CUT,
             rule_raise: DEFAULT_RULE_RAISE,
@@ -165,6 +171,8 @@ pub struct StateInput {
     pub water: String,
     /// Dynamic strength σ_d, Pa.
     pub dynamic_strength_pa: f64,
+    /// ∫σ dε from zero to the dynamic peak, J/m³ (None when the curve has none).
+    pub energy_to_peak_j_m3: Option<f64>,
     /// Dynamic modulus E_d, Pa (None when processing found none).
     pub dynamic_modulus_pa: Option<f64>,
     /// Strain rate of the test, 1/s.
@@ -184,7 +192,7 @@ pub struct StateInput {
 pub struct StateAdvice {
     /// The state's inputs.
     pub state: StateInput,
-    /// Fracture-energy demand D (J/m³ for `strain_energy`; Pa for `strength`; 1 for `none`).
+    /// Fracture-energy demand D (J/m³ for `energy_to_peak` and `strain_energy`; Pa for `strength`; 1 for `none`).
     pub demand: f64,
     /// D/D_ref.
     pub demand_ratio: f64,
@@ -279,7 +287,15 @@ pub fn advise(params: &AdviseParams, states: &[StateInput]) -> Result<BlastAdvic
     if params.demand == DemandModel::StrainEnergy && !dynamic_modulus_used {
         notes.push("a state has no dynamic modulus: D = σ_d²/(2·E) with one common E for all states (D ∝ σ_d²)".into());
     }
+    let to_peak_used = states.iter().all(|s| {
+        s.energy_to_peak_j_m3
+            .is_some_and(|e| e > 0.0 && e.is_finite())
+    });
+    if params.demand == DemandModel::EnergyToPeak && !to_peak_used {
+        return Err(bad("a state has no positive energy to peak: choose demand = \"strain_energy\" or \"strength\"".into()));
+    }
     let demand_of = |s: &StateInput| match params.demand {
+        DemandModel::EnergyToPeak => s.energy_to_peak_j_m3.unwrap_or(1.0),
         DemandModel::StrainEnergy => {
             let e = if dynamic_modulus_used {
                 s.dynamic_modulus_pa.unwrap_or(1.0)
@@ -309,7 +325,12 @@ pub fn advise(params: &AdviseParams, states: &[StateInput]) -> Result<BlastAdvic
                 (eta_ref > 0.0 && s.absorbed_fraction > 0.0).then(|| eta_ref / s.absorbed_fraction);
             let charge_factor = coupling_ratio.map(|c| c * demand_ratio);
             let rf = params.rule_factor(s.temperature_c);
-            let rule_factor = [rf[0] / rule_ref[1], rf[1] / rule_ref[0]];
+            // Same side of the threshold as the reference: the rule gives the same charge.
+            let rule_factor = if rf == rule_ref {
+                [1.0, 1.0]
+            } else {
+                [rf[0] / rule_ref[1], rf[1] / rule_ref[0]]
+            };
             let within_rule =
                 charge_factor.map(|f| f >= rule_factor[0] - 1e-12 && f <= rule_factor[1] + 1e-12);
             let comment = comment(

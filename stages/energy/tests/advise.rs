@@ -15,6 +15,7 @@ fn state(
         temperature_c: t,
         water: water.into(),
         dynamic_strength_pa: sigma_mpa * 1e6,
+        energy_to_peak_j_m3: e_gpa.map(|e| (sigma_mpa * 1e6).powi(2) / (2.0 * e * 1e9)),
         dynamic_modulus_pa: e_gpa.map(|e| e * 1e9),
         strain_rate_per_s: 150.0,
         incident_j: 200.0,
@@ -43,7 +44,11 @@ fn close(a: f64, b: f64) -> bool {
 
 #[test]
 fn strain_energy_demand_and_coupling_give_the_hand_factors() {
-    let a = advise(&AdviseParams::default(), &states()).unwrap();
+    let p = AdviseParams {
+        demand: DemandModel::StrainEnergy,
+        ..Default::default()
+    };
+    let a = advise(&p, &states()).unwrap();
     assert_eq!(a.reference_label, "ref");
     assert!(a.dynamic_modulus_used);
     let f: Vec<f64> = a.states.iter().map(|s| s.charge_factor.unwrap()).collect();
@@ -102,10 +107,23 @@ fn other_demand_models() {
     // Coupling only: the absorbed energy per volume itself is kept.
     assert!(close(a.states[1].charge_factor.unwrap(), 0.75));
     assert!(close(a.states[2].charge_factor.unwrap(), 1.25));
-    // A missing dynamic modulus: D ∝ σ² (cold: 1.21 × 0.75 = 0.9075), said in the notes.
+    // Energy to peak (the default): here set to σ²/(2E), so the same factors.
+    let a = advise(&AdviseParams::default(), &states()).unwrap();
+    assert!(close(a.states[3].charge_factor.unwrap(), 1.8));
+    // Without it the default is an error that names the alternatives.
     let mut s = states();
+    s[2].energy_to_peak_j_m3 = None;
+    let e = advise(&AdviseParams::default(), &s)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("strain_energy"), "{e}");
+    // A missing dynamic modulus: D ∝ σ² (cold: 1.21 × 0.75 = 0.9075), said in the notes.
     s[2].dynamic_modulus_pa = None;
-    let a = advise(&AdviseParams::default(), &s).unwrap();
+    let p = AdviseParams {
+        demand: DemandModel::StrainEnergy,
+        ..Default::default()
+    };
+    let a = advise(&p, &s).unwrap();
     assert!(!a.dynamic_modulus_used && a.notes[0].contains("common E"));
     assert!(close(a.states[1].charge_factor.unwrap(), 0.9075));
 }

@@ -1,0 +1,361 @@
+//! `study.summary`: the whole study on one page. It collects every scale's
+//! results across the matrix (pore states and their freezing curve, static
+//! tests, processed bar tests, energy balances and trends, RDIF fits, blast
+//! advice), lays them out as one table per scale, and sets each figure of the
+//! science brief beside ours with the difference and the reason
+//! ([`super::brief`]). Rock states are read from the fan-in labels
+//! (`temperature_c=-10,water=dry,...`).
+
+use std::sync::Arc;
+
+use frostrock_dem::UcsResult;
+use frostrock_energy::{BlastAdvice, EnergyBalance, EnergyTrend};
+use frostrock_pore::{FreezeState, FreezingCurve};
+use frostrock_shpb::rdif::RdifResult;
+use frostrock_shpb::signal::ProcessedTest;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::brief::{self, BriefRow};
+use crate::stage::{Ctx, InputSpec, Inputs, StageError, TypedStage};
+use crate::stages::blast::{energy_to_peak, label_value};
+
+/// Parameters of `study.summary`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SummaryParams {
+    /// Label key of the temperature axis (default `temperature_c`).
+    pub temperature_key: String,
+    /// Label key of the water axis (default `water`).
+    pub water_key: String,
+    /// Label key of the gas pressure axis (default `gas_pressure_mpa`).
+    pub pressure_key: String,
+}
+
+impl Default for SummaryParams {
+    fn default() -> Self {
+        SummaryParams {
+            temperature_key: "temperature_c".into(),
+            water_key: "water".into(),
+            pressure_key: "gas_pressure_mpa".into(),
+        }
+    }
+}
+
+/// A rock state and, for bar rows, the gas pressure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Case {
+    /// Temperature, °C.
+    pub temperature_c: f64,
+    /// Water state.
+    pub water: String,
+    /// Gas pressure, MPa (None for a state row).
+    pub gas_pressure_mpa: Option<f64>,
+}
+
+/// Pore scale, one state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct PoreRow {
+    /// State.
+    pub case: Case,
+    /// Ice fraction of the pore water (mass), 1.
+    pub ice_fraction: f64,
+    /// Ice saturation V_ice/V_pore, 1.
+    pub ice_saturation: f64,
+    /// Unfrozen water, m³/m³.
+    pub unfrozen_water_volumetric: f64,
+    /// Predicted T2 class shares (<10, 10–100, >100 ms) from the freezing curve.
+    pub class_fractions: Option<[f64; 3]>,
+}
+
+/// Specimen scale, one state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct SpecimenRow {
+    /// State.
+    pub case: Case,
+    /// Peak strength, Pa.
+    pub ucs_pa: f64,
+    /// Strain at peak, 1.
+    pub strain_at_peak: f64,
+    /// E from the 0.05–0.15 % window, Pa.
+    pub modulus_pa: Option<f64>,
+    /// Poisson's ratio.
+    pub poisson_ratio: Option<f64>,
+    /// Tensile cracks.
+    pub tensile_cracks: u64,
+    /// Shear cracks.
+    pub shear_cracks: u64,
+    /// Main crack angle to the axis, °.
+    pub main_crack_angle_deg: Option<f64>,
+}
+
+/// Bar and energy scale, one test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct BarRow {
+    /// State and gas pressure.
+    pub case: Case,
+    /// Dynamic strength, Pa.
+    pub dynamic_strength_pa: f64,
+    /// Dynamic modulus, Pa.
+    pub dynamic_modulus_pa: Option<f64>,
+    /// Mean strain rate, 1/s.
+    pub strain_rate_per_s: f64,
+    /// σ_d/σ_s (None without the state's static test).
+    pub rdif: Option<f64>,
+    /// E_i, E_r, E_t, E_a, J (None without the test's balance).
+    pub energies_j: Option<[f64; 4]>,
+    /// η = E_a/E_i.
+    pub absorbed_fraction: Option<f64>,
+    /// ∫σ dε to the dynamic peak, J/m³.
+    pub energy_to_peak_j_m3: Option<f64>,
+}
+
+/// A fitted law per state (RDIF or energy trend).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct FitRow {
+    /// State.
+    pub case: Case,
+    /// What was fitted (`RDIF = 1 + k·ε̇^m`, `E_a against E_i`, ...).
+    pub law: String,
+    /// Its coefficients as text (`k = …, m = …`; `slope …, intercept … J`).
+    pub coefficients: String,
+    /// R² (None when undefined).
+    pub r2: Option<f64>,
+}
+
+/// Output of `study.summary`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct StudySummary {
+    /// Pore scale.
+    pub pore: Vec<PoreRow>,
+    /// Specimen scale.
+    pub specimen: Vec<SpecimenRow>,
+    /// Bar and energy scale.
+    pub bar: Vec<BarRow>,
+    /// Fits per state.
+    pub fits: Vec<FitRow>,
+    /// Charge factors per state and gas pressure: (case, ours, rule [low, high]).
+    pub charge: Vec<(Case, Option<f64>, [f64; 2])>,
+    /// Each figure of the brief beside ours.
+    pub brief: Vec<BriefRow>,
+    /// What could not be compared, and why.
+    pub notes: Vec<String>,
+}
+
+/// `study.summary`.
+pub struct Summary;
+
+fn case(p: &SummaryParams, label: &str) -> Result<Case, StageError> {
+    let t = label_value(label, &p.temperature_key)
+        .and_then(|v| v.parse::<f64>().ok())
+        .ok_or_else(|| {
+            StageError::BadInput(format!(
+                "label `{label}` has no numeric `{}`",
+                p.temperature_key
+            ))
+        })?;
+    let w = label_value(label, &p.water_key)
+        .ok_or_else(|| StageError::BadInput(format!("label `{label}` has no `{}`", p.water_key)))?;
+    Ok(Case {
+        temperature_c: t,
+        water: w.to_string(),
+        gas_pressure_mpa: label_value(label, &p.pressure_key).and_then(|v| v.parse().ok()),
+    })
+}
+
+fn same_state(a: &Case, b: &Case) -> bool {
+    a.temperature_c == b.temperature_c && a.water == b.water
+}
+
+fn many<T: serde::de::DeserializeOwned + Clone + Send + Sync + 'static>(
+    inputs: &Inputs,
+    name: &str,
+) -> Vec<(String, Arc<T>)> {
+    inputs.many::<T>(name).unwrap_or_default()
+}
+
+const fn spec(name: &'static str, ty: &'static [&'static str], doc: &'static str) -> InputSpec {
+    InputSpec {
+        name,
+        types: ty,
+        many: true,
+        optional: true,
+        doc,
+    }
+}
+
+impl TypedStage for Summary {
+    const KIND: &'static str = "study.summary";
+    const VERSION: &'static str = "1";
+    const ABOUT: &'static str = "the whole study on one page: a table per scale (pore, specimen, bar, energy), fits per state, charge factors, and each figure of the brief beside ours";
+    const INPUTS: &'static [InputSpec] = &[
+        spec(
+            "pore",
+            &["FreezeState"],
+            "pore states over temperature and water",
+        ),
+        spec(
+            "curves",
+            &["FreezingCurve"],
+            "freezing curves (pore.curve) over water",
+        ),
+        spec(
+            "static_tests",
+            &["UcsResult"],
+            "static tests over temperature and water",
+        ),
+        spec(
+            "tests",
+            &["ProcessedTest"],
+            "processed bar tests over temperature, water and gas pressure",
+        ),
+        spec(
+            "balances",
+            &["EnergyBalance"],
+            "their energy balances over the same axes",
+        ),
+        spec(
+            "rdif",
+            &["RdifResult"],
+            "RDIF fits over temperature and water",
+        ),
+        spec(
+            "trends",
+            &["EnergyTrend"],
+            "energy trends over temperature and water",
+        ),
+        spec("advice", &["BlastAdvice"], "blast advice over gas pressure"),
+    ];
+    type Params = SummaryParams;
+    type Output = StudySummary;
+    const OUTPUT: &'static str = "StudySummary";
+    fn validate(p: &SummaryParams) -> Result<(), (String, String)> {
+        for (k, v) in [
+            ("temperature_key", &p.temperature_key),
+            ("water_key", &p.water_key),
+            ("pressure_key", &p.pressure_key),
+        ] {
+            if v.trim().is_empty() {
+                return Err((k.into(), "must not be empty".into()));
+            }
+        }
+        Ok(())
+    }
+    fn run(p: &SummaryParams, inputs: &Inputs, _: &Ctx) -> Result<StudySummary, StageError> {
+        build(p, inputs)
+    }
+    fn report(outputs: &[(String, Arc<StudySummary>)]) -> Vec<crate::report::Section> {
+        super::summary_report::sections(outputs)
+    }
+}
+
+fn build(p: &SummaryParams, inputs: &Inputs) -> Result<StudySummary, StageError> {
+    let curves = many::<FreezingCurve>(inputs, "curves");
+    let mut pore = Vec::new();
+    for (l, s) in many::<FreezeState>(inputs, "pore") {
+        let c = case(p, &l)?;
+        let class_fractions = curves
+            .iter()
+            .find(|(cl, _)| {
+                label_value(cl, &p.water_key) == Some(c.water.as_str()) || curves.len() == 1
+            })
+            .and_then(|(_, cv)| {
+                let i = cv
+                    .temperature_c
+                    .iter()
+                    .position(|t| *t == c.temperature_c)?;
+                cv.classes
+                    .get(i)?
+                    .as_ref()
+                    .map(|k| [k.below_10ms, k.from_10_to_100ms, k.above_100ms])
+            });
+        pore.push(PoreRow {
+            case: c,
+            ice_fraction: s.ice_fraction_of_pore_water,
+            ice_saturation: s.ice_saturation,
+            unfrozen_water_volumetric: s.unfrozen_water_volumetric,
+            class_fractions,
+        });
+    }
+    let mut specimen = Vec::new();
+    for (l, u) in many::<UcsResult>(inputs, "static_tests") {
+        specimen.push(SpecimenRow {
+            case: case(p, &l)?,
+            ucs_pa: u.peak_stress_pa,
+            strain_at_peak: u.strain_at_peak,
+            modulus_pa: u.youngs_modulus_window_pa,
+            poisson_ratio: u.poisson_ratio,
+            tensile_cracks: u.tensile_cracks,
+            shear_cracks: u.shear_cracks,
+            main_crack_angle_deg: u.main_crack_angle_deg,
+        });
+    }
+    let balances = many::<EnergyBalance>(inputs, "balances");
+    let mut bar = Vec::new();
+    for (l, t) in many::<ProcessedTest>(inputs, "tests") {
+        let c = case(p, &l)?;
+        let b = balances.iter().find(|(bl, _)| *bl == l).map(|(_, b)| b);
+        let sigma_s = specimen
+            .iter()
+            .find(|s| same_state(&s.case, &c))
+            .map(|s| s.ucs_pa);
+        bar.push(BarRow {
+            rdif: sigma_s.map(|s| t.summary.peak_stress_pa / s),
+            dynamic_strength_pa: t.summary.peak_stress_pa,
+            dynamic_modulus_pa: t.summary.dynamic_modulus_pa,
+            strain_rate_per_s: t.summary.mean_strain_rate_per_s,
+            energies_j: b.map(|b| [b.incident_j, b.reflected_j, b.transmitted_j, b.absorbed_j]),
+            absorbed_fraction: b.map(|b| b.absorbed_fraction),
+            energy_to_peak_j_m3: energy_to_peak(&t),
+            case: c,
+        });
+    }
+    let mut fits = Vec::new();
+    for (l, r) in many::<RdifResult>(inputs, "rdif") {
+        let (coefficients, r2) = match &r.fit {
+            Some(f) => (format!("k = {:.3e} s^m, m = {:.3}", f.k, f.m), f.r2),
+            None => ("no fit (see notes)".into(), None),
+        };
+        fits.push(FitRow {
+            case: case(p, &l)?,
+            law: "RDIF = 1 + k·ε̇^m".into(),
+            coefficients,
+            r2,
+        });
+    }
+    for (l, t) in many::<EnergyTrend>(inputs, "trends") {
+        let c = case(p, &l)?;
+        for (name, f) in [
+            ("E_r", &t.reflected),
+            ("E_t", &t.transmitted),
+            ("E_a", &t.absorbed),
+        ] {
+            fits.push(FitRow {
+                case: c.clone(),
+                law: format!("{name} against E_i"),
+                coefficients: format!("slope {:.4}, intercept {:.2} J", f.slope, f.intercept_j),
+                r2: Some(f.r2),
+            });
+        }
+    }
+    let mut charge = Vec::new();
+    for (l, a) in many::<BlastAdvice>(inputs, "advice") {
+        let gas = label_value(&l, &p.pressure_key).and_then(|v| v.parse::<f64>().ok());
+        for s in &a.states {
+            let mut c = case(p, &s.state.label)?;
+            c.gas_pressure_mpa = gas;
+            charge.push((c, s.charge_factor, s.rule_factor));
+        }
+    }
+    let mut notes = Vec::new();
+    let brief = brief::compare(&pore, &curves, &specimen, &bar, &fits, &charge, &mut notes);
+    Ok(StudySummary {
+        pore,
+        specimen,
+        bar,
+        fits,
+        charge,
+        brief,
+        notes,
+    })
+}
