@@ -8,6 +8,11 @@ use frostrock_shpb::sim::{self, ImpactReport};
 use frostrock_shpb::BarRecord;
 
 use super::notes_block;
+
+mod dem_in_bar;
+mod dem_report;
+#[cfg(test)]
+mod dem_tests;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
 use crate::stage::{series, Ctx, FileParam, InputSpec, Inputs, Series, StageError, TypedStage};
 
@@ -339,13 +344,29 @@ impl TypedStage for Impact {
     const KIND: &'static str = "shpb.impact";
     const VERSION: &'static str = "1";
     const ABOUT: &'static str = "simulate a Hopkinson-bar impact: gas gun, striker, exact elastic bars, elastic/lumped/wave specimen; gives a lab-shaped bar record plus the true face history";
-    const INPUTS: &'static [InputSpec] = &[InputSpec {
-        name: "static_test",
-        types: &["UcsResult"],
-        many: false,
-        optional: true,
-        doc: "a static test (dem.ucs): when connected, its modulus (0.05-0.15 % window), peak strength and strain at peak replace the specimen's",
-    }];
+    const INPUTS: &'static [InputSpec] = &[
+        InputSpec {
+            name: "static_test",
+            types: &["UcsResult"],
+            many: false,
+            optional: true,
+            doc: "a static test (dem.ucs): when connected, its modulus (0.05-0.15 % window), peak strength and strain at peak replace the specimen's",
+        },
+        InputSpec {
+            name: "dem_specimen",
+            types: &["Specimen", "FrozenSpecimen"],
+            many: false,
+            optional: true,
+            doc: "the DEM specimen of specimen_model = \"dem\" (dem.pack or dem.freeze): its length, diameter and bulk density replace the specimen table's",
+        },
+        InputSpec {
+            name: "dem_material",
+            types: &["CalibrationResult"],
+            many: false,
+            optional: true,
+            doc: "a calibration (dem.calibrate): its material replaces the DEM specimen's own",
+        },
+    ];
     type Params = sim::ImpactParams;
     type Output = ImpactReport;
     const OUTPUT: &'static str = "ImpactReport";
@@ -373,9 +394,23 @@ impl TypedStage for Impact {
                 ))
             })?;
         }
-        sim::impact(&p).map_err(|e| match e {
+        let map = |e: sim::ImpactError| match e {
             sim::ImpactError::Param(_) => StageError::BadInput(e.to_string()),
             other => StageError::Failed(other.to_string()),
+        };
+        let dem_connected = inputs.type_of("dem_specimen").is_some();
+        if p.specimen_model != sim::SpecimenModel::Dem {
+            if dem_connected || inputs.type_of("dem_material").is_some() {
+                return Err(StageError::BadInput(format!(
+                    "dem_specimen/dem_material are connected but specimen_model = \"{}\": set specimen_model = \"dem\" or disconnect them",
+                    p.specimen_model.name()
+                )));
+            }
+            return sim::impact(&p).map_err(map);
+        }
+        dem_impact(p, inputs).map_err(|e| match e {
+            DemRunError::Stage(e) => e,
+            DemRunError::Impact(e) => map(e),
         })
     }
     fn series(r: &ImpactReport) -> Vec<Series> {
@@ -439,6 +474,7 @@ impl TypedStage for Impact {
             heading: "Simulated impacts".into(),
             blocks,
         }];
+        sections.extend(dem_report::dem_sections(outputs));
         let records: Vec<(String, Arc<BarRecord>)> = outputs
             .iter()
             .map(|(id, r)| (id.clone(), Arc::new(r.record.clone())))
@@ -446,4 +482,74 @@ impl TypedStage for Impact {
         sections.extend(records_section("Simulated bar records", &records));
         sections
     }
+}
+
+enum DemRunError {
+    Stage(StageError),
+    Impact(sim::ImpactError),
+}
+
+/// `shpb.impact` with the DEM specimen of the `dem_specimen` input (and the
+/// material of `dem_material` when connected) coupled to the bars.
+fn dem_impact(mut p: sim::ImpactParams, inputs: &Inputs) -> Result<ImpactReport, DemRunError> {
+    use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
+    let bad = |m: String| DemRunError::Stage(StageError::BadInput(m));
+    if inputs.type_of("dem_specimen").is_none() {
+        return Err(bad(
+            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
+        ));
+    }
+    let spec = match inputs.type_of("dem_specimen") {
+        Some("FrozenSpecimen") => Arc::new(
+            inputs
+                .one::<frostrock_dem::FrozenSpecimen>("dem_specimen")
+                .map_err(DemRunError::Stage)?
+                .specimen
+                .clone(),
+        ),
+        _ => inputs
+            .one::<frostrock_dem::Specimen>("dem_specimen")
+            .map_err(DemRunError::Stage)?,
+    };
+    let material = match inputs
+        .optional::<frostrock_dem::CalibrationResult>("dem_material")
+        .map_err(DemRunError::Stage)?
+    {
+        Some(c) => c.material.clone(),
+        None => spec.material.clone(),
+    };
+    material
+        .validate("dem_material")
+        .map_err(|e| bad(format!("dem material: {e}")))?;
+    let g = bar_geometry(&spec)
+        .ok_or_else(|| bad("dem_specimen: the specimen has no particles".into()))?;
+    p.specimen.length_mm = g.length_m * 1e3;
+    p.specimen.diameter_mm = g.diameter_m * 1e3;
+    p.specimen.density_kg_m3 = g.bulk_density_kg_m3;
+    p.validate().map_err(|e| {
+        bad(format!(
+            "the specimen taken from dem_specimen: {}: {}",
+            e.field, e.message
+        ))
+    })?;
+    let d = p.dem.clone().unwrap_or_default();
+    let bp = BarCouplingParams {
+        damping: d.damping,
+        time_step_safety: d.time_step_safety,
+        max_substeps: d.max_substeps,
+        relax_ratio: d.relax_ratio,
+        relax_steps: d.relax_steps,
+    };
+    bp.validate("dem").map_err(|e| bad(e.to_string()))?;
+    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
+        BarCoupledSpecimen::new(&spec, &material, c.z1, c.z2, c.dt_s, &bp)
+            .map(|s| Box::new(dem_in_bar::DemInBar::new(s)) as Box<dyn sim::Specimen>)
+            .map_err(|e| e.to_string())
+    };
+    let mut r = sim::impact_with(&p, &mut make).map_err(DemRunError::Impact)?;
+    r.notes.push(format!(
+        "the specimen table's length, diameter and density were replaced by the DEM specimen's ({:.2} mm, Φ{:.2} mm, {:.0} kg/m³); its modulus {} GPa only sets the record length",
+        p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa
+    ));
+    Ok(r)
 }

@@ -353,6 +353,15 @@ impl BarCoupledSpecimen {
         self.substeps
     }
 
+    /// Share of the bonds intact at the start that have broken since, 1 (a
+    /// global damage measure of the specimen).
+    pub fn broken_bond_fraction(&self) -> f64 {
+        if self.intact_at_start == 0 {
+            return 0.0;
+        }
+        1.0 - self.solver.bonds.intact() as f64 / self.intact_at_start as f64
+    }
+
     /// The solver (read-only: particles, bonds, cracks, energy).
     pub fn solver(&self) -> &Solver {
         &self.solver

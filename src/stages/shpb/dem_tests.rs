@@ -1,0 +1,175 @@
+//! The DEM specimen in the real bars: an elastic, unbreakable DEM cylinder
+//! gives the `elastic` impedance model's reflected and transmitted pulses,
+//! and the bar record's energy balance E_i − E_r − E_t equals the work the
+//! faces did on the DEM, which the mechanism split accounts for.
+
+use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
+use frostrock_dem::{pack, ucs, MaterialParams, PackParams, PairKind, Specimen, UcsParams};
+use frostrock_energy::{wave_energy_j, IntegrationRule};
+use frostrock_shpb::sim::{self, ImpactParams, ImpactReport, SpecimenModel};
+
+use super::dem_in_bar::DemInBar;
+
+fn specimen() -> Specimen {
+    let p = PackParams {
+        radius_scale: 3.0,
+        ..Default::default()
+    };
+    pack(&p, 7, &mut ()).unwrap()
+}
+
+/// Bonds that never break and contacts that never slide: a linear elastic body.
+fn elastic(m: &MaterialParams) -> MaterialParams {
+    let mut m = m.clone();
+    for k in [
+        PairKind::RockRock,
+        PairKind::RockWater,
+        PairKind::WaterWater,
+    ] {
+        let p = m.pair_mut(k);
+        p.bond_tensile_strength_mpa = 1e4;
+        p.bond_cohesion_mpa = 1e4;
+        p.friction_coefficient = 10.0;
+    }
+    m
+}
+
+/// Params of a 6 m/s shot on the specimen, recorded every simulation step.
+fn params(spec: &Specimen, modulus_pa: f64, model: SpecimenModel) -> ImpactParams {
+    let g = bar_geometry(spec).unwrap();
+    let mut p = ImpactParams {
+        striker_velocity_m_s: Some(6.0),
+        specimen_model: model,
+        ..ImpactParams::default()
+    };
+    p.specimen.length_mm = g.length_m * 1e3;
+    p.specimen.diameter_mm = g.diameter_m * 1e3;
+    p.specimen.density_kg_m3 = g.bulk_density_kg_m3;
+    p.specimen.modulus_gpa = modulus_pa * 1e-9;
+    p.specimen.damage = false;
+    // A copper pulse shaper ramps the pulse (as rock tests do, for equilibrium).
+    p.pulse_shaper = Some(Default::default());
+    // Sample every step (Δt = L_s/(C0·N)): no anti-alias filter between the waves and the record.
+    let s = p.striker.props();
+    let c0 = s.wave_speed_m_s();
+    let n = (s.length_m / (c0 * p.solver.time_step_ns * 1e-9) * (1.0 - 1e-12)).ceil();
+    p.recorder.sample_rate_mhz = 1e-6 * c0 * n / s.length_m;
+    p
+}
+
+fn run_dem(p: &ImpactParams, spec: &Specimen, m: &MaterialParams) -> ImpactReport {
+    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
+        BarCoupledSpecimen::new(spec, m, c.z1, c.z2, c.dt_s, &BarCouplingParams::default())
+            .map(|s| Box::new(DemInBar::new(s)) as Box<dyn sim::Specimen>)
+            .map_err(|e| e.to_string())
+    };
+    sim::impact_with(p, &mut make).unwrap()
+}
+
+/// Sample windows: incident pulse, reflected pulse (both at the incident
+/// gauge) and transmitted pulse, each up to the next wave's arrival.
+fn windows(r: &ImpactReport) -> [std::ops::Range<usize>; 3] {
+    let s = &r.record.setup;
+    let dt = r.record.sample_interval_s;
+    let c0 = s.incident.wave_speed_m_s();
+    let (l, d) = (s.incident.length_m, s.incident_gauge_to_specimen_m);
+    let (lt, dtr) = (s.transmission.length_m, s.transmission_gauge_to_specimen_m);
+    let i = |x: f64| ((x / c0 / dt).round() as usize).min(r.record.len());
+    let first = i(l - d).saturating_sub(2);
+    let refl = i(l + d);
+    let back = i(3.0 * (l - d) + 2.0 * d);
+    let t0 = i(l + dtr).saturating_sub(2);
+    let t1 = i(l + dtr + 2.0 * (lt - dtr));
+    [first..refl, refl..back, t0..t1]
+}
+
+/// Normalised RMS difference of `a` against `b`.
+fn nrms(a: &[f64], b: &[f64]) -> f64 {
+    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+    let den: f64 = b.iter().map(|y| y * y).sum();
+    (num / den).sqrt()
+}
+
+#[test]
+fn an_elastic_dem_specimen_gives_the_elastic_models_pulses() {
+    let spec = specimen();
+    let m = elastic(&spec.material);
+    // The DEM cylinder's own modulus, from a static test to 0.2 % strain.
+    let u = UcsParams {
+        strain_rate_per_s: 2.0,
+        max_axial_strain: 2e-3,
+        material: Some(m.clone()),
+        ..Default::default()
+    };
+    let e = ucs(&u, &spec, &mut ())
+        .unwrap()
+        .youngs_modulus_window_pa
+        .unwrap();
+    let el = sim::impact(&params(&spec, e, SpecimenModel::Elastic)).unwrap();
+    let dem = run_dem(&params(&spec, e, SpecimenModel::Dem), &spec, &m);
+    let [_, refl, tr] = windows(&el);
+    let r = nrms(
+        &dem.record.incident_strain[refl.clone()],
+        &el.record.incident_strain[refl],
+    );
+    let t = nrms(
+        &dem.record.transmitted_strain[tr.clone()],
+        &el.record.transmitted_strain[tr],
+    );
+    println!(
+        "E = {:.3} GPa, reflected NRMS {r:.4}, transmitted NRMS {t:.4}",
+        e * 1e-9
+    );
+    // Stated error: both pulses within 3 % normalised RMS (measured about
+    // 1 %: the DEM's lateral inertia and dispersion, its platen contacts and
+    // the quasi-static E against the 1D bonded delay line). Without the
+    // shaper the square pulse's sharp front gives about 10-12 %: the exact
+    // delay line answers in a staircase of specimen round trips that the
+    // DEM's dispersed fronts smooth out.
+    assert!(r < 0.03, "reflected NRMS {r}");
+    assert!(t < 0.03, "transmitted NRMS {t}");
+    let o = dem.specimen_outcome.as_ref().unwrap();
+    assert_eq!(o.tensile_cracks + o.shear_cracks, 0);
+}
+
+#[test]
+fn the_bar_energy_balance_equals_the_face_work_and_its_split() {
+    let spec = specimen();
+    let mut p = params(&spec, 4e9, SpecimenModel::Dem);
+    p.striker_velocity_m_s = Some(15.0);
+    let r = run_dem(&p, &spec, &spec.material);
+    let o = r.specimen_outcome.as_ref().unwrap();
+    let [inc, refl, tr] = windows(&r);
+    let s = &r.record.setup;
+    let dt = r.record.sample_interval_s;
+    let en = |eps: &[f64], b: &frostrock_shpb::BarProps| {
+        wave_energy_j(
+            eps,
+            dt,
+            b.area_m2(),
+            b.modulus_pa,
+            b.wave_speed_m_s(),
+            IntegrationRule::Trapezoid,
+        )
+    };
+    let ei = en(&r.record.incident_strain[inc], &s.incident);
+    let er = en(&r.record.incident_strain[refl], &s.incident);
+    let et = en(&r.record.transmitted_strain[tr], &s.transmission);
+    let ea = ei - er - et;
+    let w = o.energy.face_work_j;
+    println!(
+        "E_i {ei:.3} E_r {er:.3} E_t {et:.3} E_a {ea:.4} W {w:.4} {:?}",
+        o.energy
+    );
+    assert!(
+        o.tensile_cracks + o.shear_cracks > 0,
+        "the shot should crack the specimen"
+    );
+    // E_a from the gauges against the face work: 0.2 % of E_i.
+    assert!((ea - w).abs() < 2e-3 * ei, "E_a {ea} vs W {w} (E_i {ei})");
+    // The mechanisms sum to the face work within 5 % of it.
+    let e = &o.energy;
+    let sum = e.broken_bonds_j + e.friction_j + e.damping_j + e.kinetic_j + e.elastic_j;
+    assert!((w - sum).abs() < 0.05 * w.abs(), "split {sum} vs W {w}");
+    assert!((w - sum - e.residual_j).abs() < 1e-9 * w.abs());
+}
