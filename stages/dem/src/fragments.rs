@@ -172,12 +172,14 @@ pub fn fragment_report(p: &ParticleSet, bonds: &[BondRecord]) -> Option<Fragment
     if !(total > 0.0 && total.is_finite()) {
         return None;
     }
+    // (+ 0.0: an empty f64 sum is −0.0, which would print as "-0.0")
     let share = |keep: &dyn Fn(&Fragment) -> bool| -> f64 {
         all.iter()
             .filter(|f| keep(f))
             .map(|f| f.mass_kg)
             .sum::<f64>()
             / total
+            + 0.0
     };
     let mut order: Vec<usize> = (0..all.len()).collect();
     order.sort_by(|&a, &b| all[b].mass_kg.total_cmp(&all[a].mass_kg).then(a.cmp(&b)));
@@ -271,7 +273,7 @@ mod tests {
         assert_eq!(r.single_particles, 50);
         assert!((r.mean_size_m - 2e-3).abs() < 1e-12);
         assert!((r.fines_mass_fraction - 1.0).abs() < 1e-12);
-        assert_eq!(r.under_1mm_mass_fraction, 0.0);
+        assert_eq!(r.under_1mm_mass_fraction.to_bits(), 0.0f64.to_bits());
         assert_eq!(r.failure_class, FailureClass::Powdery);
         // 2 mm particles pass the 5 mm sieve and not the 1 mm one.
         assert_eq!(r.passing_mass_fraction[1], 0.0);
