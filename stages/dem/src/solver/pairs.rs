@@ -297,7 +297,8 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
         let (mut f, mut t) = (Vec3::ZERO, Vec3::ZERO);
         for k in links.first_start[i] as usize..links.first_start[i + 1] as usize {
             let b = links.bond_of[k];
-            let bond = if b != NO_BOND {
+            let has_record = b != NO_BOND;
+            let bond = if has_record {
                 let r = &mut ch.recs[(b - b0) as usize];
                 (r.status == BondStatus::Intact).then_some((r, b))
             } else {
@@ -309,6 +310,7 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
                 inp,
                 k,
                 bond,
+                has_record,
                 &mut ch.out[kl],
                 &mut ch.shear[kl],
                 &mut ch.normal[kl],
@@ -333,6 +335,7 @@ fn one_pair(
     inp: &PairInput,
     k: usize,
     bond: Option<(&mut BondRecord, u32)>,
+    has_record: bool,
     out: &mut SideOut,
     shear: &mut Vec3,
     fnorm: &mut f64,
@@ -346,7 +349,10 @@ fn one_pair(
     let touching = d2 < rr * rr && d2 != 0.0;
     let coef = &inp.coefficients[k];
     if !touching && bond.is_none() {
-        if *fnorm != 0.0 || *shear != Vec3::ZERO || out.force_n != Vec3::ZERO {
+        // A pair without a bond record carries something only if it touched
+        // in the last step; one with a (broken) record may still hold the
+        // bond's last output (a status set from outside the pass).
+        if *fnorm != 0.0 || *shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO) {
             contact_open(coef, shear, fnorm, &mut acc.friction_j);
             *out = SideOut::default();
         }
