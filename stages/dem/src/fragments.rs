@@ -145,8 +145,8 @@ pub fn fragments(p: &ParticleSet, bonds: &[BondRecord]) -> Vec<Fragment> {
     let labels = fragment_labels(n, bonds);
     let mut slot = vec![u32::MAX; n];
     let mut acc: Vec<(u64, f64, f64)> = Vec::new();
-    for i in 0..n {
-        let l = labels[i] as usize;
+    for (i, &l) in labels.iter().enumerate() {
+        let l = l as usize;
         if slot[l] == u32::MAX {
             slot[l] = acc.len() as u32;
             acc.push((0, 0.0, 0.0));

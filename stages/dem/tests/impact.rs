@@ -3,7 +3,7 @@
 //! bars (b = 0), enough for the specimen side; the comparison with the
 //! `elastic` impedance model through the real bars is in the root crate.
 
-use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
+use frostrock_dem::impact::{BarCoupledSpecimen, BarCouplingParams};
 use frostrock_dem::{pack, DemError, MaterialParams, PackParams, Specimen};
 
 /// Steel bar Φ50 mm: Z = ρ·C0·A, kg/s.
