@@ -1,11 +1,13 @@
-//! The time step as a pipeline of named phases (neighbours, contacts, bonds,
-//! walls, integrate; thermal runs on its own clock), each in its own file and
-//! each timed. [`Solver`] holds the state (particles, bonds, walls) and the
-//! scratch memory; the state is what artifacts store, scratch never is.
+//! The time step as a pipeline of named phases (neighbours; the fused pair
+//! pass of contacts and bonds, [`pairs`]; walls; integrate; thermal runs on
+//! its own clock), each timed. The laws live in their own files
+//! ([`contacts`], [`bonds`]), the energy accounting in [`dissipation`].
+//! [`Solver`] holds the state (particles, bonds, walls) and the scratch
+//! memory; the state is what artifacts store, scratch never is.
 //!
-//! Determinism: every parallel loop writes per-index results; forces reach
-//! particles by a gather over fixed-order adjacency lists; sums use fixed
-//! chunks in index order ([`par`]). No atomics, no hash maps.
+//! Determinism: every parallel loop writes per-index results or owns a fixed
+//! chunk; forces reach particles by sums in pair order; sums use fixed chunks
+//! folded in index order ([`par`]). No atomics, no hash maps.
 
 pub mod bonds;
 pub mod contacts;
