@@ -58,8 +58,8 @@ impl Adjacency {
         let mut fill = start.clone();
         let mut entries = vec![0u32; 2 * pairs.len()];
         for (k, p) in pairs.iter().enumerate() {
-            for side in 0..2 {
-                let i = p[side] as usize;
+            for (side, &i) in p.iter().enumerate() {
+                let i = i as usize;
                 entries[fill[i] as usize] = ((k as u32) << 1) | side as u32;
                 fill[i] += 1;
             }

@@ -110,7 +110,7 @@ pub fn check(s: &Solver, flags: IntegrateFlags) -> Result<(), DemError> {
         });
     }
     let every = s.config.energy_check_interval;
-    if every > 0 && s.step % every == 0 {
+    if every > 0 && s.step.is_multiple_of(every) {
         let e = s.energy().total_j();
         let limit = s.energy_budget_j.abs() * (1.0 + s.config.energy_tolerance) + 1e-12;
         if !e.is_finite() || e > limit {
