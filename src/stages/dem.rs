@@ -46,7 +46,7 @@ pub struct Pack;
 
 impl TypedStage for Pack {
     const KIND: &'static str = "dem.pack";
-    const VERSION: &'static str = "2";
+    const VERSION: &'static str = "1";
     const ABOUT: &'static str = "pack a bonded-particle cylinder of rock and pore-water particles (radius expansion, relaxation to an isotropic stress, typed parallel bonds)";
     const INPUTS: &'static [InputSpec] = &[InputSpec {
         name: "pore",

@@ -12,7 +12,7 @@ use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::particles::{sphere_volume, PairKind, ParticleSet, Phase};
-use crate::solver::measure::{mean_stress_pa, unbalanced_force_ratio};
+use crate::solver::measure::{mean_stress_pa, relax};
 use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{Solver, SolverConfig};
 use crate::specimen::{Cylinder, Specimen};
@@ -386,9 +386,45 @@ pub fn pack(
             obs.progress("dem.pack", k, Some(steps_exp), s.time_s);
         }
     }
+    relax(&mut s, 1e-2, 2 * steps_exp)?;
+    // Servo: scale all radii until the mean stress is the target (ε from the
+    // linearised contact response Δp ≈ Σ k_n·d²·ε / 3V).
     let v = cyl.volume_m3();
     let target = params.isotropic_stress_mpa * 1e6;
-    let (p_now, radius_factor) = servo(&mut s, v, target, 40 * steps_exp, obs)?;
+    let mut radius_factor = 1.0;
+    let mut p_now = mean_stress_pa(&s, v);
+    // The linearised estimate ignores rearrangement, so an adaptive gain
+    // doubles when the stress moved less than half the predicted change.
+    let mut gain = 1.0;
+    for _ in 0..40 {
+        if (p_now - target).abs() <= 0.1 * target {
+            break;
+        }
+        let ksum = stiffness_moment(&s);
+        let eps = if ksum > 0.0 {
+            (gain * 3.0 * v * (target - p_now) / ksum).clamp(-0.02, 0.02)
+        } else {
+            0.01
+        };
+        radius_factor *= 1.0 + eps;
+        for r in s.particles.radius_m.iter_mut() {
+            *r *= 1.0 + eps;
+        }
+        s.refresh_contact_coefficients();
+        relax(&mut s, 1e-2, steps_exp)?;
+        let p_new = mean_stress_pa(&s, v);
+        let predicted = target - p_now;
+        let moved = (p_new - p_now) / predicted;
+        if moved < 0.5 {
+            gain = (gain * 2.0).min(64.0);
+        } else if moved > 1.5 {
+            gain = (gain * 0.5).max(1.0 / 64.0);
+        }
+        p_now = p_new;
+        if std::env::var_os("FROSTROCK_DEM_DEBUG").is_some() {
+            eprintln!("servo eps {eps:.3e} p {p_now:.4e} gain {gain}");
+        }
+    }
     if (p_now - target).abs() > 0.1 * target {
         notes.push(format!(
             "servo ended at mean stress {:.3} MPa, target {} MPa",
@@ -430,76 +466,6 @@ pub fn pack(
     }
     obs.phase_times("dem.pack", &times);
     Ok(spec)
-}
-
-/// Steps between two servo corrections.
-const SERVO_CHUNK: u64 = 50;
-/// Largest relative radius change per correction (the expansion itself
-/// grows radii by about 4e-3 per 50 steps).
-const SERVO_MAX_RATE: f64 = 5e-4;
-/// Share of the linearised correction applied at each correction.
-const SERVO_GAIN: f64 = 0.5;
-/// Accepted relative distance to the target stress.
-const SERVO_TOLERANCE: f64 = 0.1;
-/// Unbalanced-force ratio below which the assembly counts as settled.
-const SETTLED_RATIO: f64 = 1e-2;
-/// Corrections in a row within the tolerance after which the assembly
-/// counts as settled too (a frictionless packing keeps rattling at a ratio
-/// of a few 1e-2 while its stress no longer moves).
-const SETTLE_CHUNKS: u64 = 20;
-
-/// Servo: while the assembly relaxes, every [`SERVO_CHUNK`] steps scale all
-/// radii by 1 + ε toward the target mean stress, ε = g·3V·(σ_t − p)/Σk_n·d²
-/// (the linearised contact response Δp ≈ Σ k_n·d²·ε / 3V; g = [`SERVO_GAIN`],
-/// |ε| ≤ [`SERVO_MAX_RATE`], the full rate while no contact carries load),
-/// while p is more than half the tolerance off; stop once p is within
-/// [`SERVO_TOLERANCE`] of the target and settled (unbalanced-force ratio
-/// below [`SETTLED_RATIO`], or [`SETTLE_CHUNKS`] corrections in a row within
-/// the tolerance), or after `max_steps`.
-/// One continuous loop replaces alternating full relaxations and radius
-/// jumps (the older scheme spent most of a packing's steps relaxing between
-/// small jumps while the frictionless assembly was still unjammed).
-/// Returns the mean stress reached, Pa, and the product of the scalings.
-fn servo(
-    s: &mut Solver,
-    v: f64,
-    target: f64,
-    max_steps: u64,
-    obs: &mut dyn DemObserver,
-) -> Result<(f64, f64), DemError> {
-    let mut radius_factor = 1.0;
-    let start = s.step;
-    let mut quiet = 0;
-    loop {
-        for _ in 0..SERVO_CHUNK {
-            s.step()?;
-        }
-        let p = mean_stress_pa(s, v);
-        let dev = (p - target).abs() / target;
-        quiet = if dev <= SERVO_TOLERANCE { quiet + 1 } else { 0 };
-        let done = s.step - start;
-        let settled = quiet >= SETTLE_CHUNKS || unbalanced_force_ratio(s) < SETTLED_RATIO;
-        if (dev <= SERVO_TOLERANCE && settled) || done >= max_steps {
-            return Ok((p, radius_factor));
-        }
-        if done % (20 * SERVO_CHUNK) == 0 {
-            obs.progress("dem.pack servo", done, Some(max_steps), s.time_s);
-        }
-        if dev <= 0.5 * SERVO_TOLERANCE {
-            continue;
-        }
-        let ksum = stiffness_moment(s);
-        let eps = if ksum > 0.0 {
-            (SERVO_GAIN * 3.0 * v * (target - p) / ksum).clamp(-SERVO_MAX_RATE, SERVO_MAX_RATE)
-        } else {
-            SERVO_MAX_RATE
-        };
-        radius_factor *= 1.0 + eps;
-        for r in s.particles.radius_m.iter_mut() {
-            *r *= 1.0 + eps;
-        }
-        s.refresh_contact_coefficients();
-    }
 }
 
 /// Σ over touching contacts of k_n·d², N·m (the servo's stiffness moment).
