@@ -189,7 +189,33 @@ pub fn compare(
     }
     let rdif_fits = fits.iter().filter(|f| f.law.starts_with("RDIF")).count();
     if rdif_fits > 0 {
-        out.push(row("bar", "RDIF = 1 + k·ε̇^m per state".into(), "fitted per state (values not in the brief)".into(), format!("{rdif_fits} states fitted (fits table)"), "–".into(), "with the wave/lumped specimen the rate law is a model input; only the DEM specimen predicts it"));
+        out.push(row("bar", "RDIF = 1 + k·ε̇^m per state".into(), "fitted per state (values not in the brief)".into(), format!("{rdif_fits} states fitted (fits table)"), "–".into(), "with specimen_model = \"dem\" the rate dependence comes from the DEM's inertia and bond breakage (a prediction); with wave/lumped it is the law the model is given"));
+    }
+    let classes: Vec<&str> = bar
+        .iter()
+        .filter_map(|b| b.fragments.as_ref().map(|f| f.failure_class.as_str()))
+        .collect();
+    if !classes.is_empty() {
+        let mut kinds: Vec<&str> = classes.clone();
+        kinds.sort();
+        kinds.dedup();
+        out.push(row("bar", "failure after impact".into(), "powdery (fragments < 1 mm) to blocky (> 5 mm), more powdery at higher pressure".into(), format!("{} of {} tests: {}", classes.len(), bar.len(), kinds.join(", ")), "–".into(), "fragment classes of the DEM specimen (rule in the impact section); the coarse packing has no fragment under 1 mm except single particles (counted as fines)"));
+    }
+    // Freezing's effect on static strength: say when it is within scatter.
+    for w in ["dry", "saturated"] {
+        let u: Vec<f64> = specimen
+            .iter()
+            .filter(|s| s.case.water == w)
+            .map(|s| s.ucs_pa)
+            .collect();
+        if u.len() > 1 {
+            let (lo, hi) = u
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+            if hi / lo - 1.0 < 0.05 {
+                notes.push(format!("{w}: the static strength changes by only {:.1} % across temperature (the study: {}); charge factors between temperatures then follow the bar's scatter, not a frozen-rock trend", 100.0 * (hi / lo - 1.0), if w == "dry" { "+10 %" } else { "+47 %" }));
+            }
+        }
     }
     // Energy.
     let ei: Vec<f64> = bar

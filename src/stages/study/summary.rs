@@ -13,6 +13,7 @@ use frostrock_energy::{BlastAdvice, EnergyBalance, EnergyTrend};
 use frostrock_pore::{FreezeState, FreezingCurve};
 use frostrock_shpb::rdif::RdifResult;
 use frostrock_shpb::signal::ProcessedTest;
+use frostrock_shpb::sim::ImpactReport;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -108,6 +109,23 @@ pub struct BarRow {
     pub absorbed_fraction: Option<f64>,
     /// ∫σ dε to the dynamic peak, J/m³.
     pub energy_to_peak_j_m3: Option<f64>,
+    /// Fragments of a DEM specimen in the bar (None for the continuum models).
+    pub fragments: Option<Fragments>,
+}
+
+/// Fragments of a DEM impact, in brief.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Fragments {
+    /// Mass-weighted mean equivalent diameter, m.
+    pub mean_size_m: f64,
+    /// Mass share under 1 mm, 1.
+    pub under_1mm_mass_fraction: f64,
+    /// Mass share of fines (under 1 mm or single particles), 1.
+    pub fines_mass_fraction: f64,
+    /// Failure class (with the rule in the impact's report).
+    pub failure_class: String,
+    /// Box-counting dimension of the crack set (None when not fitted).
+    pub crack_fractal_dimension: Option<f64>,
 }
 
 /// A fitted law per state (RDIF or energy trend).
@@ -215,6 +233,11 @@ impl TypedStage for Summary {
             "their energy balances over the same axes",
         ),
         spec(
+            "impacts",
+            &["ImpactReport"],
+            "the simulated impacts over the same axes (fragments of a DEM specimen)",
+        ),
+        spec(
             "rdif",
             &["RdifResult"],
             "RDIF fits over temperature and water",
@@ -291,6 +314,7 @@ fn build(p: &SummaryParams, inputs: &Inputs) -> Result<StudySummary, StageError>
         });
     }
     let balances = many::<EnergyBalance>(inputs, "balances");
+    let impacts = many::<ImpactReport>(inputs, "impacts");
     let mut bar = Vec::new();
     for (l, t) in many::<ProcessedTest>(inputs, "tests") {
         let c = case(p, &l)?;
@@ -307,6 +331,17 @@ fn build(p: &SummaryParams, inputs: &Inputs) -> Result<StudySummary, StageError>
             energies_j: b.map(|b| [b.incident_j, b.reflected_j, b.transmitted_j, b.absorbed_j]),
             absorbed_fraction: b.map(|b| b.absorbed_fraction),
             energy_to_peak_j_m3: energy_to_peak(&t),
+            fragments: impacts.iter().find(|(il, _)| *il == l).and_then(|(_, r)| {
+                let o = r.specimen_outcome.as_ref()?;
+                let f = o.fragments.as_ref()?;
+                Some(Fragments {
+                    mean_size_m: f.mean_size_m,
+                    under_1mm_mass_fraction: f.under_1mm_mass_fraction,
+                    fines_mass_fraction: f.fines_mass_fraction,
+                    failure_class: f.failure_class.clone(),
+                    crack_fractal_dimension: o.crack_fractal.as_ref().map(|d| d.dimension),
+                })
+            }),
             case: c,
         });
     }

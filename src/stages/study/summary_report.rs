@@ -118,7 +118,7 @@ pub fn sections(outputs: &[(String, Arc<StudySummary>)]) -> Vec<Section> {
                 })
                 .collect(),
         ));
-        b.push(Block::Text("**Bar and energy scale.** Fragment sizes need the DEM specimen in the bar; the wave/lumped models give none.".into()));
+        b.push(Block::Text("**Bar and energy scale.** Fragments only with the DEM specimen in the bar (`specimen_model = \"dem\"`); the wave/lumped models give none.".into()));
         b.push(table(
             &[
                 "test",
@@ -132,6 +132,7 @@ pub fn sections(outputs: &[(String, Arc<StudySummary>)]) -> Vec<Section> {
                 "E_a (J)",
                 "η",
                 "∫σdε to peak (MJ/m³)",
+                "fragments: mean (mm) / <1 mm (%) / fines (%) / class / crack D",
             ],
             s.bar
                 .iter()
@@ -149,6 +150,19 @@ pub fn sections(outputs: &[(String, Arc<StudySummary>)]) -> Vec<Section> {
                         e(3),
                         opt(r.absorbed_fraction, 1.0, 3),
                         opt(r.energy_to_peak_j_m3, 1e-6, 3),
+                        r.fragments
+                            .as_ref()
+                            .map(|f| {
+                                format!(
+                                    "{:.2} / {:.1} / {:.1} / {} / {}",
+                                    f.mean_size_m * 1e3,
+                                    100.0 * f.under_1mm_mass_fraction + 0.0,
+                                    100.0 * f.fines_mass_fraction + 0.0,
+                                    f.failure_class,
+                                    opt(f.crack_fractal_dimension, 1.0, 2)
+                                )
+                            })
+                            .unwrap_or_else(|| "–".into()),
                     ]
                 })
                 .collect(),
