@@ -247,7 +247,8 @@ pub struct ImpactParams {
     /// The specimen; default the study's Φ25 × 50 mm frozen saturated sandstone.
     pub specimen: SpecimenParams,
     /// Specimen model: `elastic`, `lumped` (default), `wave` or `dem` (a DEM
-    /// specimen supplied by the caller; see [`super::impact_with`]).
+    /// specimen supplied by the caller: the `dem_specimen` input in a
+    /// pipeline, `sim::impact_with` in Rust).
     pub specimen_model: SpecimenModel,
     /// Pulse shaper between striker and incident bar; default `None` (no shaper).
     pub pulse_shaper: Option<ShaperParams>,
@@ -257,8 +258,10 @@ pub struct ImpactParams {
     pub recorder: RecorderParams,
     /// Numerical resolution.
     pub solver: SolverParams,
-    /// Knobs of the `dem` specimen model; default `None` (the DEM defaults).
-    /// Not serialised when absent, so the params of other models keep their form.
+    /// Knobs of the `dem` specimen model (damping, time_step_safety,
+    /// max_substeps, relax_ratio, relax_steps); default `None` (the DEM
+    /// defaults). Not serialised when absent, so the params of other models
+    /// keep their form.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dem: Option<DemParams>,
 }
