@@ -114,6 +114,8 @@ fn the_mini_study_runs_end_to_end_and_reruns_from_cache() {
             "{t}: strain rate must grow with gas pressure"
         );
     }
+    // The DEM specimen in the bar gives fragments for every test.
+    assert!(bar.iter().all(|b| b["fragments"]["mean_size_m"].as_f64().unwrap() > 0.0));
     let spec = s["specimen"].as_array().unwrap();
     assert_eq!(spec.len(), 2);
     assert!(spec.iter().all(|r| r["ucs_pa"].as_f64().unwrap() > 10e6));
