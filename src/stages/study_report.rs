@@ -175,9 +175,11 @@ fn section(id: &str, s: &FidelityStudy, times: Option<&StudyTimes>) -> Section {
     }
 }
 
-/// One series a quantity: (wall time, |error| in %) of the levels with both.
+/// One scatter series a quantity: (wall time, |error| in %) of the levels
+/// with both; and a dashed front through the levels that are cheaper than
+/// every level with a smaller worst error ([`front`]).
 pub fn time_error_plot(s: &FidelityStudy, t: &StudyTimes) -> Plot {
-    let lines = s
+    let mut lines: Vec<Line> = s
         .quantities
         .iter()
         .enumerate()
@@ -197,10 +199,17 @@ pub fn time_error_plot(s: &FidelityStudy, t: &StudyTimes) -> Plot {
                 format!("|error of {}|", q.name),
                 pts.iter().map(|p| p.0).collect(),
                 pts.iter().map(|p| p.1).collect(),
-                LineStyle::LineAndPoints,
+                LineStyle::Points,
             )
         })
         .collect();
+    let f = front(s, t);
+    lines.push(Line::new(
+        "cheapest for its worst error",
+        f.iter().map(|p| p.0).collect(),
+        f.iter().map(|p| p.1 * 100.0).collect(),
+        LineStyle::Dashed,
+    ));
     Plot {
         title: "Speed against error".into(),
         x_label: "wall time of the level (s)".into(),
@@ -208,5 +217,101 @@ pub fn time_error_plot(s: &FidelityStudy, t: &StudyTimes) -> Plot {
         lines,
         log_x: true,
         log_y: true,
+    }
+}
+
+/// The levels (other than the reference) no cheaper level beats on the
+/// worst |error| over the quantities: (wall time, worst |error|), by time.
+pub fn front(s: &FidelityStudy, t: &StudyTimes) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = s
+        .levels
+        .iter()
+        .filter(|l| l.label != s.reference)
+        .filter_map(|l| {
+            let worst = l
+                .errors
+                .iter()
+                .flatten()
+                .map(|e| e.abs())
+                .reduce(f64::max)?;
+            Some((t.levels.get(&l.label)?.seconds, worst))
+        })
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for p in pts {
+        if out.last().is_none_or(|l| p.1 < l.1) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stages::study_compare::{compare, ucs_quantities};
+
+    fn study() -> (FidelityStudy, StudyTimes) {
+        let lv =
+            |l: &str, a: f64, b: f64| (l.to_string(), "ucs".to_string(), vec![Some(a), Some(b)]);
+        let s = compare(
+            ucs_quantities(),
+            vec![
+                lv("a", 80.0, 100.0),  // worst 20 %, 1 s
+                lv("b", 70.0, 100.0),  // worst 30 %, 2 s: beaten by a
+                lv("c", 100.0, 95.0),  // worst 5 %, 4 s
+                lv("r", 100.0, 100.0), // reference, 9 s
+            ],
+            "",
+        )
+        .unwrap();
+        let mut t = StudyTimes::default();
+        for (l, secs) in [("a", 1.0), ("b", 2.0), ("c", 4.0), ("r", 9.0)] {
+            t.levels.insert(
+                l.into(),
+                LevelTime {
+                    seconds: secs,
+                    nodes: 1,
+                    untimed: 0,
+                },
+            );
+        }
+        (s, t)
+    }
+
+    #[test]
+    fn the_front_and_the_cheapest_level_within_a_tolerance() {
+        let (s, t) = study();
+        let f = front(&s, &t);
+        assert_eq!(f.len(), 2);
+        assert_eq!(f[0].0, 1.0);
+        assert!((f[0].1 - 0.2).abs() < 1e-12 && (f[1].1 - 0.05).abs() < 1e-12);
+        assert_eq!(cheapest_within(&s, &t, 0.25).as_deref(), Some("a"));
+        assert_eq!(cheapest_within(&s, &t, 0.10).as_deref(), Some("c"));
+        assert_eq!(cheapest_within(&s, &t, 0.01).as_deref(), Some("r"));
+    }
+
+    #[test]
+    fn the_section_has_the_table_and_the_plot() {
+        let (s, t) = study();
+        let sec = section("study", &s, Some(&t));
+        let Block::Table(table) = &sec.blocks[1] else {
+            panic!("a table second")
+        };
+        assert_eq!(table.rows.len(), 4);
+        assert_eq!(table.rows[0][1], "1.00");
+        assert_eq!(table.rows[0][3], "-20.00 %");
+        assert!(table.rows[3][0].ends_with("(reference)"));
+        assert!(sec
+            .blocks
+            .iter()
+            .any(|b| matches!(b, Block::Figure { figure: Figure::Plot(p), .. } if p.log_x && p.log_y && p.lines.len() == 3)));
+        // Without times: the table only, times shown as unknown.
+        let bare = section("study", &s, None);
+        assert!(!bare
+            .blocks
+            .iter()
+            .any(|b| matches!(b, Block::Figure { .. })));
     }
 }
