@@ -184,7 +184,7 @@ pub fn compare(
             let (lo, hi) = r
                 .iter()
                 .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
-            out.push(row("bar", format!("strain rate at {gas} MPa"), format!("≈ {rate:.0} 1/s"), format!("{lo:.0}-{hi:.0} 1/s"), rel(0.5 * (lo + hi), rate), "with E_i of 100-300 J a Φ25 × 50 mm specimen reaches ~120-200 1/s; 600 1/s would need v ≈ 30 m/s and E_i ≈ 2.8 kJ (docs/shpb-impact.md)"));
+            out.push(row("bar", format!("strain rate at {gas} MPa"), format!("≈ {rate:.0} 1/s"), format!("{lo:.0}-{hi:.0} 1/s"), rel(0.5 * (lo + hi), rate), "with E_i of 100-300 J (striker 7-10 m/s) a 50 mm long specimen reaches ~100-200 1/s (ε̇ ≈ v/L_s); 600 1/s would need v ≈ 30 m/s and E_i ≈ 2.8 kJ (docs/shpb-impact.md)"));
         }
     }
     let rdif_fits = fits.iter().filter(|f| f.law.starts_with("RDIF")).count();
