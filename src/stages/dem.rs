@@ -126,6 +126,13 @@ impl TypedStage for Freeze {
     const INPUTS: &'static [InputSpec] = &[
         InputSpec { name: "specimen", types: &["Specimen"], many: false, optional: false, doc: "the packed specimen from dem.pack" },
         InputSpec {
+            name: "material",
+            types: &["CalibrationResult"],
+            many: false,
+            optional: true,
+            doc: "a calibration: its bond and contact set replaces the specimen's (as the `material` param would)",
+        },
+        InputSpec {
             name: "pore_states",
             types: &["FreezeState"],
             many: true,
@@ -142,6 +149,9 @@ impl TypedStage for Freeze {
     fn run(w: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<FrozenSpecimen, StageError> {
         let spec = inputs.one::<Specimen>("specimen")?;
         let mut p = w.params.clone();
+        if let Some(cal) = inputs.optional::<CalibrationResult>("material")? {
+            p.material = Some(cal.material.clone());
+        }
         if let Ok(states) = inputs.many::<FreezeState>("pore_states") {
             let mut path: Vec<PathPoint> = states
                 .iter()
@@ -237,13 +247,22 @@ impl TypedStage for Ucs {
     const KIND: &'static str = "dem.ucs";
     const VERSION: &'static str = "1";
     const ABOUT: &'static str = "uniaxial compression of a DEM specimen between platens at a constant strain rate (quasi-static check, E, ν, peak, cracks)";
-    const INPUTS: &'static [InputSpec] = &[InputSpec {
-        name: "specimen",
-        types: SPECIMEN_TYPES,
-        many: false,
-        optional: false,
-        doc: "a packed or frozen specimen",
-    }];
+    const INPUTS: &'static [InputSpec] = &[
+        InputSpec {
+            name: "specimen",
+            types: SPECIMEN_TYPES,
+            many: false,
+            optional: false,
+            doc: "a packed or frozen specimen",
+        },
+        InputSpec {
+            name: "material",
+            types: &["CalibrationResult"],
+            many: false,
+            optional: true,
+            doc: "a calibration: its bond and contact set replaces the specimen's (as the `material` param would)",
+        },
+    ];
     type Params = WithOutputs<UcsParams>;
     type Output = UcsResult;
     const OUTPUT: &'static str = "UcsResult";
@@ -252,8 +271,12 @@ impl TypedStage for Ucs {
     }
     fn run(p: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<UcsResult, StageError> {
         let spec = specimen_input(inputs, "specimen")?;
+        let mut params = p.params.clone();
+        if let Some(cal) = inputs.optional::<CalibrationResult>("material")? {
+            params.material = Some(cal.material.clone());
+        }
         let mut obs = RunnerObserver::new(ctx.sink, p.vtk, p.scene);
-        dem::ucs(&p.params, &spec, &mut obs).map_err(err)
+        dem::ucs(&params, &spec, &mut obs).map_err(err)
     }
     fn series(r: &UcsResult) -> Vec<Series> {
         let c = &r.curve;

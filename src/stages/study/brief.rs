@@ -140,9 +140,9 @@ pub fn compare(
                 if (s.ucs_pa * 1e-6 / target - 1.0).abs() <= 0.05 {
                     "within the study's 5 % calibration tolerance"
                 } else if t < 0.0 {
-                    "the frozen strength here is predicted by freezing the 20 °C bond set (no per-state calibration); the study calibrated each state to its lab value"
+                    "predicted: the bond set calibrated at 20 °C, frozen with the pore stage's ice fraction (no per-state calibration); the study calibrated each state to its lab value, so its frozen gain is an input of its model, not a result"
                 } else {
-                    "the brief's bond set at this particle size, not recalibrated to the lab value (calibrated material cannot yet flow into dem.freeze/dem.ucs)"
+                    "outside the calibration tolerance: connect a dem.calibrate node as the `material` input of dem.freeze/dem.ucs, or its trials did not converge (see the calibration table)"
                 },
             )),
             None => notes.push(format!("no static test at {t} °C {water}: its UCS target is not compared")),
@@ -156,7 +156,13 @@ pub fn compare(
                 "4.0 ± 0.2 GPa".into(),
                 format!("{:.2} GPa", e * 1e-9),
                 rel(e * 1e-9, 4.0),
-                "bond moduli not recalibrated to 4.0 GPa at this particle size",
+                if (e * 1e-9 / 4.0 - 1.0).abs() <= 0.05 {
+                    "within the study's 5 % calibration tolerance"
+                } else if s.case.temperature_c < 20.0 {
+                    "predicted by freezing the 20 °C calibration: ice-stiffened water contacts and thermal strain move E"
+                } else {
+                    "outside the calibration tolerance (no calibrated material connected, or trials not converged)"
+                },
             ));
         }
         if let Some(nu) = s.poisson_ratio {

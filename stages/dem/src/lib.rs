@@ -29,7 +29,8 @@ pub use bench::{bench, packing_text, parse_packing, BenchParams, BenchReport};
 pub use observer::{DemObserver, Snapshot};
 pub use specimen::{Cylinder, PackReport, Specimen};
 pub use stages::calibrate::{
-    calibrate, calibrate_next, CalibrateParams, CalibrationResult, ModulusMeasure, Next, Trial,
+    calibrate, calibrate_next, CalibrateParams, CalibrationResult, ModulusMeasure, Next,
+    StateTarget, Trial,
 };
 pub use stages::freeze::{
     freeze, FreezeParams, FreezeStepReport, FrozenSpecimen, GrowthLaw, PathPoint, ThermalMode,

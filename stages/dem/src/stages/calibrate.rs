@@ -17,6 +17,8 @@ use crate::particles::PairKind;
 use crate::specimen::Specimen;
 use crate::stages::ucs::{ucs, UcsParams, UcsResult};
 use schemars::JsonSchema;
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 /// Default tolerance on both targets (brief: within 5 %).
@@ -56,6 +58,27 @@ pub struct CalibrateParams {
     pub ucs: UcsParams,
     /// Starting material; None = the specimen's.
     pub start_material: Option<MaterialParams>,
+    /// Targets by state name (e.g. `dry`, `saturated`), one of which
+    /// `state` picks in place of `target_peak_mpa` / `target_modulus_gpa`:
+    /// lets one node expanded over a water axis (`state = "$water"`)
+    /// calibrate each state to its own lab values. Empty = not used.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub targets: BTreeMap<String, StateTarget>,
+    /// The key of `targets` to use; required when `targets` is given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub state: Option<String>,
+}
+
+/// The lab targets of one state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StateTarget {
+    /// Target peak strength, MPa. Range [0.1, 1000].
+    #[schemars(range(min = 0.1, max = 1000.0))]
+    pub peak_mpa: f64,
+    /// Target Young's modulus, GPa. Range [0.01, 500].
+    #[schemars(range(min = 0.01, max = 500.0))]
+    pub modulus_gpa: f64,
 }
 
 impl Default for CalibrateParams {
@@ -68,13 +91,62 @@ impl Default for CalibrateParams {
             max_trials: DEFAULT_MAX_TRIALS,
             ucs: UcsParams::default(),
             start_material: None,
+            targets: BTreeMap::new(),
+            state: None,
         }
     }
 }
 
 impl CalibrateParams {
+    /// The params with `targets[state]` moved into `target_peak_mpa` and
+    /// `target_modulus_gpa` (unchanged when `targets` is empty).
+    pub fn resolved(&self) -> Result<CalibrateParams, ParamError> {
+        if self.targets.is_empty() {
+            if let Some(s) = &self.state {
+                return Err(ParamError::new(
+                    "state",
+                    format!("is {s:?} but no `targets` table is given to pick from"),
+                ));
+            }
+            return Ok(self.clone());
+        }
+        let keys: Vec<&str> = self.targets.keys().map(String::as_str).collect();
+        let Some(state) = &self.state else {
+            return Err(ParamError::new(
+                "state",
+                format!("is required with `targets`: one of {keys:?}"),
+            ));
+        };
+        let Some(t) = self.targets.get(state) else {
+            return Err(ParamError::new(
+                "state",
+                format!("{state:?} is not a key of `targets` ({keys:?})"),
+            ));
+        };
+        Ok(CalibrateParams {
+            target_peak_mpa: t.peak_mpa,
+            target_modulus_gpa: t.modulus_gpa,
+            targets: BTreeMap::new(),
+            state: None,
+            ..self.clone()
+        })
+    }
+
     /// Check every range.
     pub fn validate(&self) -> Result<(), ParamError> {
+        for (k, t) in &self.targets {
+            check_range(&format!("targets.{k}.peak_mpa"), t.peak_mpa, 0.1, 1000.0)?;
+            check_range(
+                &format!("targets.{k}.modulus_gpa"),
+                t.modulus_gpa,
+                0.01,
+                500.0,
+            )?;
+        }
+        let r = self.resolved()?;
+        if r.targets.is_empty() && !self.targets.is_empty() {
+            return r.validate();
+        }
         check_range("target_peak_mpa", self.target_peak_mpa, 0.1, 1000.0)?;
         check_range("target_modulus_gpa", self.target_modulus_gpa, 0.01, 500.0)?;
         check_range("tolerance", self.tolerance, 1e-4, 0.5)?;
@@ -223,6 +295,8 @@ pub fn calibrate_next(
     history: &[Trial],
 ) -> Result<Next, DemError> {
     params.validate()?;
+    let resolved = params.resolved()?;
+    let params = &resolved;
     if history.is_empty() {
         return Ok(Next::Run {
             modulus_scale: 1.0,
@@ -320,5 +394,65 @@ pub fn calibrate(
                 history.push(t);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod state_target_tests {
+    use super::*;
+
+    fn with_targets() -> CalibrateParams {
+        let mut p = CalibrateParams::default();
+        p.targets.insert(
+            "dry".into(),
+            StateTarget {
+                peak_mpa: 52.3,
+                modulus_gpa: 4.1,
+            },
+        );
+        p.targets.insert(
+            "saturated".into(),
+            StateTarget {
+                peak_mpa: 40.0,
+                modulus_gpa: 3.9,
+            },
+        );
+        p
+    }
+
+    #[test]
+    fn state_picks_its_targets() {
+        let mut p = with_targets();
+        p.state = Some("dry".into());
+        let r = p.resolved().unwrap();
+        assert_eq!((r.target_peak_mpa, r.target_modulus_gpa), (52.3, 4.1));
+        assert!(r.targets.is_empty() && r.state.is_none());
+        p.validate().unwrap();
+    }
+
+    #[test]
+    fn unknown_or_missing_state_names_the_key() {
+        let mut p = with_targets();
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.field, "state");
+        p.state = Some("wet".into());
+        let e = p.validate().unwrap_err();
+        assert!(e.field == "state" && e.message.contains("dry"), "{e:?}");
+        let mut q = CalibrateParams::default();
+        q.state = Some("dry".into());
+        assert_eq!(q.validate().unwrap_err().field, "state");
+        let mut bad = with_targets();
+        bad.state = Some("dry".into());
+        bad.targets.get_mut("saturated").unwrap().peak_mpa = -1.0;
+        assert_eq!(
+            bad.validate().unwrap_err().field,
+            "targets.saturated.peak_mpa"
+        );
+    }
+
+    #[test]
+    fn plain_params_serialise_as_before() {
+        let v = serde_json::to_value(CalibrateParams::default()).unwrap();
+        assert!(v.get("targets").is_none() && v.get("state").is_none());
     }
 }
