@@ -115,10 +115,22 @@ fn the_mini_study_runs_end_to_end_and_reruns_from_cache() {
         );
     }
     // The DEM specimen in the bar gives fragments for every test.
-    assert!(bar.iter().all(|b| b["fragments"]["mean_size_m"].as_f64().unwrap() > 0.0));
+    assert!(bar
+        .iter()
+        .all(|b| b["fragments"]["mean_size_m"].as_f64().unwrap() > 0.0));
     let spec = s["specimen"].as_array().unwrap();
     assert_eq!(spec.len(), 2);
     assert!(spec.iter().all(|r| r["ucs_pa"].as_f64().unwrap() > 10e6));
+    // The 20 °C specimen carries the calibrated bond set: the lab's 40.0 MPa
+    // and 4.0 GPa within the calibration's 5 %.
+    let warm = spec
+        .iter()
+        .find(|r| r["case"]["temperature_c"].as_f64() == Some(20.0))
+        .expect("a 20 °C static test");
+    let ucs_mpa = warm["ucs_pa"].as_f64().unwrap() * 1e-6;
+    let e_gpa = warm["modulus_pa"].as_f64().unwrap() * 1e-9;
+    assert!((ucs_mpa / 40.0 - 1.0).abs() <= 0.05, "UCS {ucs_mpa} MPa");
+    assert!((e_gpa / 4.0 - 1.0).abs() <= 0.05, "E {e_gpa} GPa");
     // The reference state (20 °C saturated) has charge factor 1 at every pressure.
     let charge = s["charge"].as_array().unwrap();
     assert_eq!(charge.len(), 4);
