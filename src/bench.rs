@@ -167,13 +167,21 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                     other => AppError::Failed(other.to_string()),
                 })?;
             if let Some(path) = write_packing {
-                let spec = frostrock_dem::stages::pack::pack(
-                    &frostrock_dem::bench::bench_pack_params(particles),
-                    seed,
-                    &mut (),
-                )
-                .map_err(|e| AppError::Failed(e.to_string()))?;
-                std::fs::write(&path, frostrock_dem::packing_text(&spec)).map_err(|e| {
+                // The packing timed: the file given, or the seeded cylinder
+                // packed again (deterministic, so the same particles).
+                let text = match bytes {
+                    Some(b) => b,
+                    None => frostrock_dem::packing_text(
+                        &frostrock_dem::stages::pack::pack(
+                            &frostrock_dem::bench::bench_pack_params(particles),
+                            seed,
+                            &mut (),
+                        )
+                        .map_err(|e| AppError::Failed(e.to_string()))?,
+                    )
+                    .into_bytes(),
+                };
+                std::fs::write(&path, text).map_err(|e| {
                     AppError::Failed(format!("cannot write {}: {e}", path.display()))
                 })?;
             }

@@ -241,3 +241,40 @@ fn progress_shows_on_a_terminal_and_never_with_json() {
         serde_json::from_str(json.trim()).expect("only JSON on the terminal");
     assert_eq!(v["nodes"].as_array().unwrap().len(), 2);
 }
+
+#[test]
+fn freeze_offers_one_frame_per_path_point_when_asked() {
+    let dir = scratch("dem-freeze-frames");
+    let file = root().join("tests/data/dem-freeze-frames.toml");
+    let c = dir.join("cache");
+    let v = run_json(
+        &dir,
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--json",
+            "--cache",
+            c.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        0,
+    );
+    let vtk = run_dir(&v).join("vtk/freeze");
+    let frames = pvd_files(&vtk.join("particles.pvd"));
+    // The default path 20 -> 0 -> -10 -> -20 °C (FreezeParams::default): one
+    // state after each point's relaxation, the last being the final state.
+    let points = frostrock_dem::FreezeParams::default().path.len();
+    assert_eq!(frames.len(), points, "{frames:?}");
+    assert!(
+        frames.windows(2).all(|w| w[1].0 > w[0].0),
+        "times rise: {frames:?}"
+    );
+    for kind in ["bonds", "cracks"] {
+        assert_eq!(
+            pvd_files(&vtk.join(format!("{kind}.pvd"))).len(),
+            points,
+            "{kind}"
+        );
+    }
+}

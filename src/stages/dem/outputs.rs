@@ -12,7 +12,8 @@
 //! `vtk` writes ParaView files of the particles, bonds and cracks under
 //! `<run dir>/vtk/<node>/`; `scene` sends `foxglove.SceneUpdate` spheres to
 //! the log's `/scene/<node>` topic. `every_samples = N` takes a snapshot at
-//! every N-th curve sample of `dem.ucs` (of its `samples`); every choice but
+//! every N-th curve sample of `dem.ucs` (of its `samples`) and, in
+//! `dem.freeze`, one per point of the temperature path; every choice but
 //! `none` includes the final state. Both are params of the node: changing
 //! them recomputes that node (its artifact is the same, so nodes downstream
 //! stay cached), and a cache hit writes no files and no scenes.

@@ -458,6 +458,11 @@ pub fn freeze(
             ],
         );
         reports.push(rep);
+        // Intermediate states when snapshots are wanted during the stage
+        // (one per path point; the last point is the final snapshot below).
+        if obs.snapshot_interval() > 0 && k + 1 < params.path.len() {
+            crate::observer::offer_snapshot(obs, "dem.freeze", &s);
+        }
     }
     crate::observer::offer_snapshot(obs, "dem.freeze", &s);
     obs.phase_times("dem.freeze", &s.times);
