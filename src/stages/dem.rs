@@ -46,7 +46,9 @@ pub struct Pack;
 
 impl TypedStage for Pack {
     const KIND: &'static str = "dem.pack";
-    const VERSION: &'static str = "1";
+    // 2: the solver's fused contact + bond pass (same physics, another fixed
+    // summation order, so results moved in the last bits).
+    const VERSION: &'static str = "2";
     const ABOUT: &'static str = "pack a bonded-particle cylinder of rock and pore-water particles (radius expansion, relaxation to an isotropic stress, typed parallel bonds)";
     const INPUTS: &'static [InputSpec] = &[InputSpec {
         name: "pore",
@@ -121,7 +123,9 @@ pub struct Freeze;
 
 impl TypedStage for Freeze {
     const KIND: &'static str = "dem.freeze";
-    const VERSION: &'static str = "1";
+    // 2: the solver's fused contact + bond pass (same physics, another fixed
+    // summation order, so results moved in the last bits).
+    const VERSION: &'static str = "2";
     const ABOUT: &'static str = "freeze a packed specimen along a temperature path (uniform or transient conduction, water growth by phase, bond thermal strain, ice-stiffened contacts)";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec { name: "specimen", types: &["Specimen"], many: false, optional: false, doc: "the packed specimen from dem.pack" },
@@ -245,7 +249,9 @@ pub struct Ucs;
 
 impl TypedStage for Ucs {
     const KIND: &'static str = "dem.ucs";
-    const VERSION: &'static str = "1";
+    // 2: the solver's fused contact + bond pass (same physics, another fixed
+    // summation order, so results moved in the last bits).
+    const VERSION: &'static str = "2";
     const ABOUT: &'static str = "uniaxial compression of a DEM specimen between platens at a constant strain rate (quasi-static check, E, ν, peak, cracks)";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec {
@@ -386,7 +392,9 @@ pub struct Calibrate;
 
 impl TypedStage for Calibrate {
     const KIND: &'static str = "dem.calibrate";
-    const VERSION: &'static str = "1";
+    // 2: the solver's fused contact + bond pass (same physics, another fixed
+    // summation order, so results moved in the last bits).
+    const VERSION: &'static str = "2";
     const ABOUT: &'static str = "find bond moduli and strengths that reproduce a target peak strength and E (secant iteration; each trial a cached dem.ucs run)";
     const INPUTS: &'static [InputSpec] = &[InputSpec {
         name: "specimen",
