@@ -41,14 +41,33 @@ fn specimen_input(inputs: &Inputs, name: &str) -> Result<Arc<Specimen>, StageErr
 
 const SPECIMEN_TYPES: &[&str] = &["Specimen", "FrozenSpecimen"];
 
+/// Version of every stage that runs the solver. 2: the fused contact + bond
+/// pass (same physics, another fixed summation order, so results moved in
+/// the last bits and old cache entries must not be served).
+const SOLVER_VERSION: &str = "2";
+
+/// The optional `material` input of `dem.freeze` and `dem.ucs`.
+const MATERIAL_INPUT: InputSpec = InputSpec {
+    name: "material",
+    types: &["CalibrationResult"],
+    many: false,
+    optional: true,
+    doc: "a calibration: its bond and contact set replaces the specimen's (as the `material` param would)",
+};
+
+/// The bond and contact set of a connected `material` calibration, if any.
+fn calibrated_material(inputs: &Inputs) -> Result<Option<dem::MaterialParams>, StageError> {
+    Ok(inputs
+        .optional::<CalibrationResult>("material")?
+        .map(|cal| cal.material.clone()))
+}
+
 /// `dem.pack`.
 pub struct Pack;
 
 impl TypedStage for Pack {
     const KIND: &'static str = "dem.pack";
-    // 2: the solver's fused contact + bond pass (same physics, another fixed
-    // summation order, so results moved in the last bits).
-    const VERSION: &'static str = "2";
+    const VERSION: &'static str = SOLVER_VERSION;
     const ABOUT: &'static str = "pack a bonded-particle cylinder of rock and pore-water particles (radius expansion, relaxation to an isotropic stress, typed parallel bonds)";
     const INPUTS: &'static [InputSpec] = &[InputSpec {
         name: "pore",
@@ -123,19 +142,11 @@ pub struct Freeze;
 
 impl TypedStage for Freeze {
     const KIND: &'static str = "dem.freeze";
-    // 2: the solver's fused contact + bond pass (same physics, another fixed
-    // summation order, so results moved in the last bits).
-    const VERSION: &'static str = "2";
+    const VERSION: &'static str = SOLVER_VERSION;
     const ABOUT: &'static str = "freeze a packed specimen along a temperature path (uniform or transient conduction, water growth by phase, bond thermal strain, ice-stiffened contacts)";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec { name: "specimen", types: &["Specimen"], many: false, optional: false, doc: "the packed specimen from dem.pack" },
-        InputSpec {
-            name: "material",
-            types: &["CalibrationResult"],
-            many: false,
-            optional: true,
-            doc: "a calibration: its bond and contact set replaces the specimen's (as the `material` param would)",
-        },
+        MATERIAL_INPUT,
         InputSpec {
             name: "pore_states",
             types: &["FreezeState"],
@@ -153,8 +164,8 @@ impl TypedStage for Freeze {
     fn run(w: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<FrozenSpecimen, StageError> {
         let spec = inputs.one::<Specimen>("specimen")?;
         let mut p = w.params.clone();
-        if let Some(cal) = inputs.optional::<CalibrationResult>("material")? {
-            p.material = Some(cal.material.clone());
+        if let Some(m) = calibrated_material(inputs)? {
+            p.material = Some(m);
         }
         if let Ok(states) = inputs.many::<FreezeState>("pore_states") {
             let mut path: Vec<PathPoint> = states
@@ -249,9 +260,7 @@ pub struct Ucs;
 
 impl TypedStage for Ucs {
     const KIND: &'static str = "dem.ucs";
-    // 2: the solver's fused contact + bond pass (same physics, another fixed
-    // summation order, so results moved in the last bits).
-    const VERSION: &'static str = "2";
+    const VERSION: &'static str = SOLVER_VERSION;
     const ABOUT: &'static str = "uniaxial compression of a DEM specimen between platens at a constant strain rate (quasi-static check, E, ν, peak, cracks)";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec {
@@ -261,13 +270,7 @@ impl TypedStage for Ucs {
             optional: false,
             doc: "a packed or frozen specimen",
         },
-        InputSpec {
-            name: "material",
-            types: &["CalibrationResult"],
-            many: false,
-            optional: true,
-            doc: "a calibration: its bond and contact set replaces the specimen's (as the `material` param would)",
-        },
+        MATERIAL_INPUT,
     ];
     type Params = WithOutputs<UcsParams>;
     type Output = UcsResult;
@@ -278,8 +281,8 @@ impl TypedStage for Ucs {
     fn run(p: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<UcsResult, StageError> {
         let spec = specimen_input(inputs, "specimen")?;
         let mut params = p.params.clone();
-        if let Some(cal) = inputs.optional::<CalibrationResult>("material")? {
-            params.material = Some(cal.material.clone());
+        if let Some(m) = calibrated_material(inputs)? {
+            params.material = Some(m);
         }
         let mut obs = RunnerObserver::new(ctx.sink, p.vtk, p.scene);
         dem::ucs(&params, &spec, &mut obs).map_err(err)
@@ -392,9 +395,7 @@ pub struct Calibrate;
 
 impl TypedStage for Calibrate {
     const KIND: &'static str = "dem.calibrate";
-    // 2: the solver's fused contact + bond pass (same physics, another fixed
-    // summation order, so results moved in the last bits).
-    const VERSION: &'static str = "2";
+    const VERSION: &'static str = SOLVER_VERSION;
     const ABOUT: &'static str = "find bond moduli and strengths that reproduce a target peak strength and E (secant iteration; each trial a cached dem.ucs run)";
     const INPUTS: &'static [InputSpec] = &[InputSpec {
         name: "specimen",
