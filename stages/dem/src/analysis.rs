@@ -1,5 +1,7 @@
 //! Curve and crack analysis: least-squares slopes, symmetric 3×3 eigen
-//! decomposition (Jacobi), main crack plane from the crack cloud.
+//! decomposition (Jacobi), main crack plane from the crack cloud (the robust
+//! slab search of [`crate::crack_plane`]; the least-scatter plane of all
+//! cracks kept for comparison).
 
 use crate::solver::Crack;
 use crate::vec3::Vec3;
@@ -71,11 +73,26 @@ pub fn sym_eigen(a: [[f64; 3]; 3]) -> ([f64; 3], [Vec3; 3]) {
     (vals, vecs)
 }
 
-/// The main crack plane of a crack cloud: the plane of least scatter (normal =
-/// eigenvector of the smallest eigenvalue of the position covariance).
+/// The main crack plane of a crack cloud, by the densest-slab (Hough) search
+/// with a least-squares refinement of [`crate::crack_plane::find_main_crack`]
+/// (automatic slab width, all cracks, background volume from the cracks).
 /// Returns (angle between the plane and the specimen axis z in degrees,
-/// planarity 1 − λ_min/λ_mid ∈ [0,1]); None with fewer than 10 cracks.
+/// quality ∈ [0,1] = share of the cracks on the plane beyond a uniform
+/// spread); None with fewer than 10 cracks or a degenerate cloud.
 pub fn main_crack_plane(cracks: &[Crack]) -> Option<(f64, f64)> {
+    crate::crack_plane::find_main_crack(cracks, &Default::default())
+        .ok()
+        .flatten()
+        .map(|m| (m.angle_to_axis_deg, m.quality))
+}
+
+/// The plane of least scatter of ALL crack positions (normal = eigenvector of
+/// the smallest eigenvalue of the position covariance): the measure before
+/// [`main_crack_plane`]; diffuse cracking spread through the specimen
+/// dominates it, so it describes the cloud's shape, not the main fracture.
+/// Returns (angle between the plane and the axis z in degrees, planarity
+/// 1 − λ_min/λ_mid ∈ [0,1]); None with fewer than 10 cracks.
+pub fn least_scatter_plane(cracks: &[Crack]) -> Option<(f64, f64)> {
     if cracks.len() < 10 {
         return None;
     }
@@ -145,7 +162,10 @@ mod tests {
                 });
             }
         }
-        let (angle, planarity) = main_crack_plane(&cracks).unwrap();
+        let (angle, quality) = main_crack_plane(&cracks).unwrap();
+        assert!((angle - 45.0).abs() < 0.5, "{angle}");
+        assert!(quality > 0.99, "{quality}");
+        let (angle, planarity) = least_scatter_plane(&cracks).unwrap();
         assert!((angle - 45.0).abs() < 0.5, "{angle}");
         assert!(planarity > 0.99);
     }

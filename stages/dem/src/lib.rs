@@ -10,6 +10,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod crack_plane;
 pub mod error;
 pub mod material;
 pub mod particles;
