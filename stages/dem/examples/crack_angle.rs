@@ -19,7 +19,7 @@
 //! `cargo run --release -p frostrock-dem --example crack_angle -- analyse OUT.json [MORE.json ...]`
 
 use frostrock_dem::analysis::least_scatter_plane;
-use frostrock_dem::crack_plane::{find_main_crack, CrackPlaneParams};
+use frostrock_dem::crack_plane::{find_main_crack, quality_at_angle, CrackPlaneParams};
 use frostrock_dem::solver::bonds::BondStatus;
 use frostrock_dem::stages::calibrate::scaled_material;
 use frostrock_dem::stages::ucs::UcsResult;
@@ -276,6 +276,19 @@ fn analyse(path: &str) {
             least_scatter_plane(&old_post).map(|o| (round2(o.0), round2(o.1)))
         );
         let auto = find_main_crack(&r.cracks, &CrackPlaneParams::default()).expect("params");
+        let profile: Vec<String> = (4..=13)
+            .map(|k| {
+                let a = 5.0 * k as f64;
+                let q = quality_at_angle(&r.cracks, &CrackPlaneParams::default(), a)
+                    .expect("params")
+                    .unwrap_or(f64::NAN);
+                format!("{a:.0}°: {q:.3}")
+            })
+            .collect();
+        println!(
+            "    best quality of the planes at each angle to the axis: {}",
+            profile.join(", ")
+        );
         let h0 = auto.map(|m| m.half_width_m).unwrap_or(1e-3);
         for (label, p) in [
             ("all cracks, auto h", CrackPlaneParams::default()),
@@ -317,9 +330,11 @@ fn analyse(path: &str) {
                         .filter(|x| x.status == BondStatus::BrokenShear)
                         .count();
                     println!(
-                        "    main crack ({label}): {:.2}° to the axis, quality {:.3}, {} of {} cracks in the slab (h {:.2} mm, {:.0} % shear), normal ({:.3}, {:.3}, {:.3}), offset {:.2} mm, {:.2} s",
+                        "    main crack ({label}): {:.2}° to the axis, quality {:.3} (densest slab before the refinement {:.2}°, {:.3}), {} of {} cracks in the slab (h {:.2} mm, {:.0} % shear), normal ({:.3}, {:.3}, {:.3}), offset {:.2} mm, {:.2} s",
                         m.angle_to_axis_deg,
                         m.quality,
+                        m.slab_angle_to_axis_deg,
+                        m.slab_quality,
                         m.members,
                         m.cracks_used,
                         m.half_width_m * 1e3,

@@ -5,7 +5,9 @@
 //! noise (low quality), degenerate input (None or an error), determinism.
 
 use frostrock_dem::analysis::{least_scatter_plane, main_crack_plane};
-use frostrock_dem::crack_plane::{find_main_crack, main_plane_of_points, CrackPlaneParams};
+use frostrock_dem::crack_plane::{
+    find_main_crack, main_plane_of_points, quality_at_angle, CrackPlaneParams,
+};
 use frostrock_dem::particles::PairKind;
 use frostrock_dem::solver::bonds::BondStatus;
 use frostrock_dem::solver::Crack;
@@ -146,6 +148,27 @@ fn one_plane_in_three_times_as_much_diffuse_cracking_is_recovered_within_2_degre
             m.half_width_m * 1e3
         );
     }
+}
+
+#[test]
+fn the_quality_profile_over_angles_peaks_at_the_plane() {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let nv = plane_normal(45.0, 200.0);
+    let mut pts = sheet(&mut rng, 1000, nv, Vec3::new(0.0, 0.0, 0.025));
+    pts.extend(noise(&mut rng, 3000));
+    let cracks = cracks_of(&pts);
+    let p = CrackPlaneParams::default();
+    let m = find_main_crack(&cracks, &p).unwrap().unwrap();
+    let q45 = quality_at_angle(&cracks, &p, 45.0).unwrap().unwrap();
+    // The profile has no refinement: at the plane's angle it is within a few
+    // per cent of the refined plane's figure; 20° away it is far lower.
+    assert!((q45 - m.quality).abs() < 0.03, "{q45} vs {}", m.quality);
+    for a in [25.0, 65.0] {
+        let q = quality_at_angle(&cracks, &p, a).unwrap().unwrap();
+        assert!(q < 0.5 * q45, "q({a}°) = {q}, q(45°) = {q45}");
+    }
+    assert!(quality_at_angle(&cracks, &p, 95.0).is_err());
+    assert_eq!(quality_at_angle(&cracks[..5], &p, 45.0).unwrap(), None);
 }
 
 #[test]
