@@ -285,7 +285,7 @@ fn bond_force(
 ) -> Option<f64> {
     let (i, j) = (rec.ends[0] as usize, rec.ends[1] as usize);
     let d = p.position_m[j] - p.position_m[i];
-    let pg = PairGeometry::new(p, i, j, d, d.norm2());
+    let pg = PairGeometry::new(&super::contacts::Kin::new(p), i, j, d, d.norm2());
     let dth = (p.angular_velocity_rad_per_s[j] - p.angular_velocity_rad_per_s[i]) * dt_s;
     match bond_part(rec, g, beta, &pg, dth, dt_s) {
         BondPart::Broke(e) => {

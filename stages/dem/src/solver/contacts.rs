@@ -202,22 +202,50 @@ pub(crate) struct PairGeometry {
     pub vs: Vec3,
 }
 
+/// The particle arrays the pair laws read, cut to one length, so that one
+/// bounds check per particle index covers all of them.
+#[derive(Clone, Copy)]
+pub(crate) struct Kin<'a> {
+    /// Positions, m.
+    pub x: &'a [Vec3],
+    /// Velocities, m/s.
+    pub v: &'a [Vec3],
+    /// Angular velocities, rad/s.
+    pub w: &'a [Vec3],
+    /// Radii, m.
+    pub r: &'a [f64],
+}
+
+impl<'a> Kin<'a> {
+    /// View of `p` (panics only if its arrays disagree in length, a bug).
+    #[inline]
+    pub fn new(p: &'a ParticleSet) -> Self {
+        let n = p.len();
+        Kin {
+            x: &p.position_m[..n],
+            v: &p.velocity_m_per_s[..n],
+            w: &p.angular_velocity_rad_per_s[..n],
+            r: &p.radius_m[..n],
+        }
+    }
+}
+
 impl PairGeometry {
     /// Geometry of `[i, j]` with centre offset `d` (of squared length `d2`).
     #[inline(always)]
-    pub fn new(p: &ParticleSet, i: usize, j: usize, d: Vec3, d2: f64) -> Self {
+    pub fn new(p: &Kin, i: usize, j: usize, d: Vec3, d2: f64) -> Self {
         let dist = d2.sqrt();
         let n = if dist > 0.0 {
             d * (1.0 / dist)
         } else {
             Vec3::new(0.0, 0.0, 1.0)
         };
-        let (ri, rj) = (p.radius_m[i], p.radius_m[j]);
+        let (ri, rj) = (p.r[i], p.r[j]);
         let gap = dist - ri - rj;
         let li = ri + 0.5 * gap;
         let lj = rj + 0.5 * gap;
-        let w = p.angular_velocity_rad_per_s[j] * lj + p.angular_velocity_rad_per_s[i] * li;
-        let vrel = p.velocity_m_per_s[j] - p.velocity_m_per_s[i] - w.cross(n);
+        let w = p.w[j] * lj + p.w[i] * li;
+        let vrel = p.v[j] - p.v[i] - w.cross(n);
         let vn = vrel.dot(n);
         PairGeometry {
             n,

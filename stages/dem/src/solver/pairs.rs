@@ -18,7 +18,7 @@
 //! Determinism: per-chunk loss sums and break lists are folded in chunk order.
 
 use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus};
-use super::contacts::{contact_open, contact_part, PairGeometry};
+use super::contacts::{contact_open, contact_part, Kin, PairGeometry};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -285,18 +285,30 @@ unsafe fn run_chunk_avx2(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> Pa
 }
 
 /// All pairs of the chunk's first particles, in pair order.
+///
+/// NOTE: the arrays are re-sliced to the lengths the loop indexes them with
+/// (pair arrays to the chunk's pairs, particle arrays to one length, see
+/// [`Kin`]), so the compiler drops most bounds checks; same operations.
 #[inline(always)]
 fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
     let links = inp.links;
     let c = ch.c;
     let (pa, pb) = (links.chunk_particle[c], links.chunk_particle[c + 1]);
     let k0 = links.first_start[pa as usize] as usize;
+    let k1 = links.first_start[pb as usize] as usize;
     let b0 = links.chunk_bond[c];
+    let kin = Kin::new(p);
+    let np = k1 - k0;
+    let pairs = &inp.pairs[k0..k1];
+    let coefficients = &inp.coefficients[k0..k1];
+    let bond_of = &links.bond_of[k0..k1];
+    let (out, shear, normal) = (&mut ch.out[..np], &mut ch.shear[..np], &mut ch.normal[..np]);
+    let starts = &links.first_start[pa as usize..pb as usize + 1];
     let mut acc = PairStep::default();
-    for (i, fi) in (pa as usize..pb as usize).zip(ch.first.iter_mut()) {
+    for (w, fi) in starts.windows(2).zip(ch.first.iter_mut()) {
         let (mut f, mut t) = (Vec3::ZERO, Vec3::ZERO);
-        for k in links.first_start[i] as usize..links.first_start[i + 1] as usize {
-            let b = links.bond_of[k];
+        for kl in w[0] as usize - k0..w[1] as usize - k0 {
+            let b = bond_of[kl];
             let has_record = b != NO_BOND;
             let bond = if has_record {
                 let r = &mut ch.recs[(b - b0) as usize];
@@ -304,16 +316,19 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
             } else {
                 None
             };
-            let kl = k - k0;
+            let pair = PairRef {
+                ends: pairs[kl],
+                coef: &coefficients[kl],
+            };
             if let Some((fk, tk)) = one_pair(
-                p,
+                &kin,
                 inp,
-                k,
+                pair,
                 bond,
                 has_record,
-                &mut ch.out[kl],
-                &mut ch.shear[kl],
-                &mut ch.normal[kl],
+                &mut out[kl],
+                &mut shear[kl],
+                &mut normal[kl],
                 &mut acc,
             ) {
                 f -= fk;
@@ -325,15 +340,22 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
     acc
 }
 
-/// Contact and (intact) bond of pair `k`: writes the second-side output and
+/// The constant inputs of one pair.
+#[derive(Clone, Copy)]
+struct PairRef<'a> {
+    ends: [u32; 2],
+    coef: &'a [f64; 3],
+}
+
+/// Contact and (intact) bond of `pair`: writes the second-side output and
 /// returns the force on the second particle and the torque on the first
 /// (None when the pair carries nothing).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn one_pair(
-    p: &ParticleSet,
+    p: &Kin,
     inp: &PairInput,
-    k: usize,
+    pair: PairRef,
     bond: Option<(&mut BondRecord, u32)>,
     has_record: bool,
     out: &mut SideOut,
@@ -341,13 +363,13 @@ fn one_pair(
     fnorm: &mut f64,
     acc: &mut PairStep,
 ) -> Option<(Vec3, Vec3)> {
-    let [i, j] = inp.pairs[k];
+    let [i, j] = pair.ends;
     let (i, j) = (i as usize, j as usize);
-    let d = p.position_m[j] - p.position_m[i];
+    let d = p.x[j] - p.x[i];
     let d2 = d.norm2();
-    let rr = p.radius_m[i] + p.radius_m[j];
+    let rr = p.r[i] + p.r[j];
     let touching = d2 < rr * rr && d2 != 0.0;
-    let coef = &inp.coefficients[k];
+    let coef = pair.coef;
     if !touching && bond.is_none() {
         // A pair without a bond record carries something only if it touched
         // in the last step; one with a (broken) record may still hold the
@@ -367,7 +389,7 @@ fn one_pair(
     };
     let mut m = Vec3::ZERO;
     if let Some((rec, b)) = bond {
-        let dth = (p.angular_velocity_rad_per_s[j] - p.angular_velocity_rad_per_s[i]) * inp.dt_s;
+        let dth = (p.w[j] - p.w[i]) * inp.dt_s;
         match bond_part(rec, &inp.geometry[b as usize], inp.beta, &g, dth, inp.dt_s) {
             BondPart::Carries(fb, mb) => {
                 f += fb;
