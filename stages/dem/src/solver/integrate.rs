@@ -46,6 +46,9 @@ pub struct IntegrateFlags {
     pub damping_translational_j: f64,
     /// Work of the rotational damping moment in the step, J.
     pub damping_rotational_j: f64,
+    /// Largest squared displacement from the Verlet reference positions
+    /// after the step, m² (0 when no reference was given).
+    pub moved2_m2: f64,
 }
 
 impl IntegrateFlags {
@@ -56,6 +59,7 @@ impl IntegrateFlags {
             left_domain: self.left_domain || b.left_domain,
             damping_translational_j: self.damping_translational_j + b.damping_translational_j,
             damping_rotational_j: self.damping_rotational_j + b.damping_rotational_j,
+            moved2_m2: self.moved2_m2.max(b.moved2_m2),
         }
     }
 }
@@ -74,6 +78,9 @@ pub struct IntegrateInput<'a> {
     pub domain: (Vec3, Vec3),
     /// Per-particle mass multiplier (density scaling), 1 when not scaled.
     pub mass_scale: f64,
+    /// Verlet reference positions (for [`IntegrateFlags::moved2_m2`]); empty
+    /// when their count differs from the particles'.
+    pub verlet_ref: &'a [Vec3],
 }
 
 /// Advance all particles by one step; the force of the step is also returned
@@ -83,8 +90,12 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
     let (lo, hi) = inp.domain;
     let dt = inp.dt_s;
     let alpha = inp.damping;
-    let mass = &p.mass_kg;
-    let rref = &p.reference_radius_m;
+    let n = p.len();
+    let mass = &p.mass_kg[..n];
+    let rref = &p.reference_radius_m[..n];
+    let ext = &inp.ext_force[..n];
+    let firsts = &inp.pairs.2[..n];
+    let xref = (inp.verlet_ref.len() == n).then_some(inp.verlet_ref);
     let parts: Vec<IntegrateFlags> = p
         .position_m
         .par_chunks_mut(STEP_CHUNK)
@@ -103,11 +114,11 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                 .enumerate()
             {
                 let i = base + k;
-                let mut f = inp.ext_force[i];
+                let mut f = ext[i];
                 let mut t = Vec3::ZERO;
                 inp.pairs
                     .0
-                    .gather(inp.pairs.1, &inp.pairs.2[i], i, &mut f, &mut t);
+                    .gather(inp.pairs.1, &firsts[i], i, &mut f, &mut t);
                 *fout = f;
                 let m = mass[i] * inp.mass_scale;
                 let inertia = 0.4 * m * rref[i] * rref[i];
@@ -126,6 +137,9 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                     || x.x > hi.x
                     || x.y > hi.y
                     || x.z > hi.z;
+                if let Some(r) = xref {
+                    acc.moved2_m2 = acc.moved2_m2.max((*x - r[i]).norm2());
+                }
             }
             acc
         })

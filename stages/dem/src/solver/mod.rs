@@ -209,6 +209,13 @@ pub struct Solver {
     force: Vec<Vec3>,
     ext_force: Vec<Vec3>,
     stale: bool,
+    /// Largest squared displacement from the Verlet reference after the
+    /// last step, m² (from the integrate pass); None when unknown.
+    ///
+    /// NOTE: particles move only in `step` and inside `external_change`
+    /// (which clears this and forces a rebuild); code that moves them
+    /// otherwise must call `external_change`.
+    moved2: Option<f64>,
 }
 
 impl Solver {
@@ -257,6 +264,7 @@ impl Solver {
             energy_budget_j: 0.0,
             dissipation: Dissipation::default(),
             stale: true,
+            moved2: None,
         };
         s.rebuild()?;
         s.energy_budget_j = s.energy().total_j();
@@ -322,9 +330,11 @@ impl Solver {
         let t0 = Instant::now();
         if self.stale
             || self.wall_travel() >= 0.5 * self.config.skin_m
-            || self
-                .verlet
-                .needs_rebuild(&self.particles.position_m, &self.particles.radius_m)
+            || self.verlet.needs_rebuild_moved(
+                self.moved2,
+                &self.particles.position_m,
+                &self.particles.radius_m,
+            )
         {
             self.rebuild()?;
         }
@@ -374,8 +384,10 @@ impl Solver {
             damping: self.config.damping,
             domain: self.config.domain,
             mass_scale: self.config.mass_scale,
+            verlet_ref: self.verlet.reference_positions(),
         };
         let flags = integrate::integrate(&mut self.particles, &inp, &mut self.force);
+        self.moved2 = (inp.verlet_ref.len() == self.particles.len()).then_some(flags.moved2_m2);
         self.dissipation.damping_translational_j += flags.damping_translational_j;
         self.dissipation.damping_rotational_j += flags.damping_rotational_j;
         self.step += 1;
@@ -445,6 +457,7 @@ impl Solver {
         let before = self.energy().total_j();
         change(self);
         self.stale = true;
+        self.moved2 = None;
         let after = self.energy().total_j();
         self.energy_budget_j += after - before;
         self.dissipation.external_j += after - before;

@@ -36,12 +36,32 @@ impl VerletList {
 
     /// True when the list may be incomplete (see the module rule) or was never built.
     pub fn needs_rebuild(&self, position: &[Vec3], radius: &[f64]) -> bool {
+        self.needs_rebuild_moved(None, position, radius)
+    }
+
+    /// Positions at the last build, m.
+    pub fn reference_positions(&self) -> &[Vec3] {
+        &self.ref_position
+    }
+
+    /// [`Self::needs_rebuild`], with the largest squared displacement since
+    /// the build, m², given when it is known (the integrate pass computes it
+    /// from the same positions, [`super::integrate::IntegrateFlags::moved2_m2`]).
+    pub fn needs_rebuild_moved(
+        &self,
+        moved2: Option<f64>,
+        position: &[Vec3],
+        radius: &[f64],
+    ) -> bool {
         if self.ref_position.len() != position.len() {
             return true;
         }
-        let d = det_max(position.len(), |i| {
-            (position[i] - self.ref_position[i]).norm2()
-        })
+        let d = match moved2 {
+            Some(m2) => m2,
+            None => det_max(position.len(), |i| {
+                (position[i] - self.ref_position[i]).norm2()
+            }),
+        }
         .sqrt();
         let g = det_max(radius.len(), |i| radius[i] - self.ref_radius[i]);
         2.0 * (d + g) >= self.skin_m || !d.is_finite()
