@@ -208,7 +208,7 @@ fn calibrate_state(
                 let r = frostrock_dem::ucs(&up, &sp, &mut ()).expect("ucs");
                 let ucs_s = t2.elapsed().as_secs_f64();
                 println!(
-                    "{state}: trial s_E {:.4} s_σ {:.4} (×{se0}, ×{ss0}): peak {:.2} MPa, E {:.3} GPa, cracks t{} s{}, old angle {:?}, {ucs_s:.0} s wall, {:.0} s CPU",
+                    "{state}: trial s_E {:.4} s_σ {:.4} (×{se0}, ×{ss0}): peak {:.2} MPa, E {:.3} GPa, cracks t{} s{}, reported main crack angle {:?}, {ucs_s:.0} s wall, {:.0} s CPU",
                     modulus_scale * se0,
                     strength_scale * ss0,
                     r.peak_stress_pa * 1e-6,
