@@ -105,3 +105,113 @@ pub fn particle_stress_pa(s: &Solver) -> Vec<[f64; 6]> {
     }
     out
 }
+
+/// Mean stress, Pa, that the current pairs would carry if every radius were
+/// scaled by (1 + ε) with the centres held (an affine radius strain): each
+/// Verlet pair in the linear law, F_n = k_n(ε)·max(0, (R_i + R_j)(1 + ε) − d)
+/// with k_n(ε) = (1 + ε)·k_n (k_n ∝ R, `contacts::contact_normal_stiffness`),
+/// and p = (1/3V)·Σ F_n·d (the Love–Weber trace of [`mean_stress_pa`] with
+/// the normal forces only, as in a frictionless packing). Pairs beyond the
+/// Verlet list (gaps over the skin) are not counted, so ε should stay below
+/// skin / (R_i + R_j).
+pub fn affine_mean_stress_pa(s: &Solver, v_m3: f64, eps: f64) -> f64 {
+    let p = &s.particles;
+    let c = &s.contacts;
+    let sum = det_sum(c.pairs.len(), |k| {
+        let [i, j] = c.pairs[k];
+        let (i, j) = (i as usize, j as usize);
+        let d = (p.position_m[j] - p.position_m[i]).norm();
+        let reach = (p.radius_m[i] + p.radius_m[j]) * (1.0 + eps);
+        if reach <= d {
+            return 0.0;
+        }
+        let kind = crate::particles::PairKind::of(p.phase[i], p.phase[j]);
+        let kn = super::contacts::contact_normal_stiffness(
+            s.table.pairs[kind.index()].contact_modulus_pa,
+            p.radius_m[i],
+            p.radius_m[j],
+        ) * (1.0 + eps);
+        kn * (reach - d) * d
+    });
+    sum / (3.0 * v_m3)
+}
+
+/// The radius strain ε ∈ [lo, hi] at which [`affine_mean_stress_pa`] equals
+/// `goal_pa` (bisection, 60 halvings; the function is non-decreasing in ε);
+/// `lo` or `hi` when the goal lies outside their range.
+pub fn affine_strain_for(s: &Solver, v_m3: f64, goal_pa: f64, lo: f64, hi: f64) -> f64 {
+    let (mut a, mut b) = (lo, hi);
+    if affine_mean_stress_pa(s, v_m3, b) <= goal_pa {
+        return b;
+    }
+    if affine_mean_stress_pa(s, v_m3, a) >= goal_pa {
+        return a;
+    }
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if affine_mean_stress_pa(s, v_m3, m) < goal_pa {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Outcome of [`settle_mean_stress`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settled {
+    /// Mean stress averaged over the last window, Pa.
+    pub mean_pa: f64,
+    /// Mean of the window before it, Pa (NaN after a single window).
+    pub previous_pa: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Whether two consecutive window means agreed within the band.
+    pub settled: bool,
+}
+
+/// Step in windows of `window` steps, averaging the mean stress over each
+/// (20 samples a window), until two consecutive window means differ by at
+/// most `band_pa`, or a window mean lies farther than `far_pa` from
+/// `target_pa` (no need to settle a state that will be corrected anyway), or
+/// until `max_steps` would be passed. A time average over
+/// a window of a few wave transits is the settling test of a packing whose
+/// unbalanced-force ratio never falls (a frictionless assembly rattles: the
+/// ratio stays near 0.3 while its mean stress is steady).
+pub fn settle_mean_stress(
+    s: &mut Solver,
+    v_m3: f64,
+    window: u64,
+    target_pa: f64,
+    band_pa: f64,
+    far_pa: f64,
+    max_steps: u64,
+) -> Result<Settled, DemError> {
+    let window = window.max(20);
+    let every = window / 20;
+    let mut prev = f64::NAN;
+    let mut k = 0;
+    loop {
+        let (mut sum, mut n) = (0.0, 0u32);
+        for i in 0..window {
+            s.step()?;
+            if (i + 1) % every == 0 {
+                sum += mean_stress_pa(s, v_m3);
+                n += 1;
+            }
+        }
+        k += window;
+        let mean = sum / f64::from(n.max(1));
+        let settled = (mean - prev).abs() <= band_pa;
+        if settled || (mean - target_pa).abs() > far_pa || k + window > max_steps {
+            return Ok(Settled {
+                mean_pa: mean,
+                previous_pa: prev,
+                steps: k,
+                settled,
+            });
+        }
+        prev = mean;
+    }
+}

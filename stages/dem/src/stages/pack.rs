@@ -4,15 +4,17 @@
 //! of the pore volume, n·S = N_w·V̄_w / (N_r·V̄_r + N_w·V̄_w), of a particle volume
 //! φ·V_cyl (φ the requested solid fraction). Packing by radius expansion
 //! (Potyondy & Cundall 2004, §3.1): particles placed at random at reduced
-//! radii grow inside the rigid cylinder, then all radii are scaled by a servo
-//! until the mean stress is the target isotropic stress, then neighbours with
-//! a surface gap ≤ the gap tolerance are bonded, typed by pair.
+//! radii grow, frictionless, inside the rigid cylinder past the jamming point
+//! (to solid fraction [`EXPANSION_SOLID_FRACTION`]), then a servo scales all
+//! radii back until the time-averaged mean stress is the target isotropic
+//! stress within a stated tolerance, then neighbours with a surface gap ≤ the
+//! gap tolerance are bonded, typed by pair.
 
 use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::particles::{sphere_volume, PairKind, ParticleSet, Phase};
-use crate::solver::measure::{mean_stress_pa, relax};
+use crate::solver::measure::{affine_mean_stress_pa, affine_strain_for, settle_mean_stress};
 use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{Solver, SolverConfig};
 use crate::specimen::{Cylinder, Specimen};
@@ -42,6 +44,9 @@ pub const DEFAULT_SOLID_FRACTION: f64 = 0.58;
 pub const MAX_SOLID_FRACTION: f64 = 0.64;
 /// Default target isotropic stress, MPa (Potyondy & Cundall 2004: 0.1 MPa).
 pub const DEFAULT_ISOTROPIC_STRESS_MPA: f64 = 0.1;
+/// Default tolerance of the isotropic stress reached, fraction of the target
+/// (±10 %: 0.01 MPa at the default target, against bond strengths of tens of MPa).
+pub const DEFAULT_STRESS_TOLERANCE: f64 = 0.1;
 /// Default bond gap tolerance as a fraction of the mean radius.
 pub const DEFAULT_BOND_GAP_FRACTION: f64 = 0.02;
 /// Default radius-expansion steps.
@@ -104,6 +109,10 @@ pub struct PackParams {
     /// Target isotropic stress, MPa (default [`DEFAULT_ISOTROPIC_STRESS_MPA`]). Range [0.001, 100].
     #[schemars(range(min = 0.001, max = 100.0))]
     pub isotropic_stress_mpa: f64,
+    /// Accepted deviation of the settled mean stress from the target, as a
+    /// fraction of it (default [`DEFAULT_STRESS_TOLERANCE`]). Range [0.01, 0.5].
+    #[schemars(range(min = 0.01, max = 0.5))]
+    pub stress_tolerance: f64,
     /// Bond gap tolerance as a fraction of the mean radius (default
     /// [`DEFAULT_BOND_GAP_FRACTION`]). Range [0, 0.5].
     #[schemars(range(min = 0.0, max = 0.5))]
@@ -134,6 +143,7 @@ impl Default for PackParams {
             radius_policy: RadiusPolicy::Reject,
             radius_scale: 1.0,
             isotropic_stress_mpa: DEFAULT_ISOTROPIC_STRESS_MPA,
+            stress_tolerance: DEFAULT_STRESS_TOLERANCE,
             bond_gap_fraction: DEFAULT_BOND_GAP_FRACTION,
             expansion_steps: DEFAULT_EXPANSION_STEPS,
             material: MaterialParams::default(),
@@ -179,6 +189,7 @@ impl PackParams {
             1e-3,
             100.0,
         )?;
+        check_range("stress_tolerance", self.stress_tolerance, 0.01, 0.5)?;
         check_range("bond_gap_fraction", self.bond_gap_fraction, 0.0, 0.5)?;
         if !(100..=1_000_000).contains(&self.expansion_steps) {
             return Err(ParamError::new(
@@ -310,6 +321,13 @@ pub fn pack(
         v / cyl.volume_m3()
     };
     let shrink0 = (0.25 / phi_req).cbrt().min(1.0);
+    // The expansion goes on past the requested solid fraction to
+    // EXPANSION_SOLID_FRACTION, beyond the jamming point of a frictionless
+    // packing in a cylinder: it ends firmly jammed and compacted, and the
+    // servo then decompresses it to the target stress (fast), instead of
+    // compressing slowly through the jamming point (slow: there a packing
+    // keeps finding room and its stress decays after every growth).
+    let grow_to = (EXPANSION_SOLID_FRACTION / phi_req).cbrt().max(1.0);
     let mut final_r = Vec::with_capacity(total as usize);
     for ph in &phases {
         let (r, rho) = match ph {
@@ -376,7 +394,7 @@ pub fn pack(
     let mut s = Solver::new(parts, Vec::new(), walls, pm, 0.0, cfg)?;
     let steps_exp = params.expansion_steps;
     for k in 0..steps_exp {
-        let f = shrink0 + (1.0 - shrink0) * ((k + 1) as f64 / steps_exp as f64);
+        let f = shrink0 + (grow_to - shrink0) * ((k + 1) as f64 / steps_exp as f64);
         for (r, r1) in s.particles.radius_m.iter_mut().zip(&final_r) {
             *r = r1 * f;
         }
@@ -386,50 +404,30 @@ pub fn pack(
             obs.progress("dem.pack", k, Some(steps_exp), s.time_s);
         }
     }
-    relax(&mut s, 1e-2, 2 * steps_exp)?;
-    // Servo: scale all radii until the mean stress is the target (ε from the
-    // linearised contact response Δp ≈ Σ k_n·d²·ε / 3V).
-    let v = cyl.volume_m3();
-    let target = params.isotropic_stress_mpa * 1e6;
-    let mut radius_factor = 1.0;
-    let mut p_now = mean_stress_pa(&s, v);
-    // The linearised estimate ignores rearrangement, so an adaptive gain
-    // doubles when the stress moved less than half the predicted change.
-    let mut gain = 1.0;
-    for _ in 0..40 {
-        if (p_now - target).abs() <= 0.1 * target {
-            break;
-        }
-        let ksum = stiffness_moment(&s);
-        let eps = if ksum > 0.0 {
-            (gain * 3.0 * v * (target - p_now) / ksum).clamp(-0.02, 0.02)
-        } else {
-            0.01
-        };
-        radius_factor *= 1.0 + eps;
-        for r in s.particles.radius_m.iter_mut() {
-            *r *= 1.0 + eps;
-        }
-        s.refresh_contact_coefficients();
-        relax(&mut s, 1e-2, steps_exp)?;
-        let p_new = mean_stress_pa(&s, v);
-        let predicted = target - p_now;
-        let moved = (p_new - p_now) / predicted;
-        if moved < 0.5 {
-            gain = (gain * 2.0).min(64.0);
-        } else if moved > 1.5 {
-            gain = (gain * 0.5).max(1.0 / 64.0);
-        }
-        p_now = p_new;
-        if std::env::var_os("FROSTROCK_DEM_DEBUG").is_some() {
-            eprintln!("servo eps {eps:.3e} p {p_now:.4e} gain {gain}");
-        }
-    }
-    if (p_now - target).abs() > 0.1 * target {
+    let steps_after_expansion = s.step;
+    let servo = servo(&mut s, params, cyl)?;
+    let p_now = servo.mean_pa;
+    let radius_factor = grow_to * servo.radius_factor;
+    notes.push(format!(
+        "isotropic stress {:.4} MPa (target {} MPa ± {:.0} %): the mean over a window of {} steps ({} wave transits of the height), the second window after the last of {} radius corrections; it changed by {:+.0} % from the window before (near jamming the stress creeps at fixed radii); {} radius-expansion steps to solid fraction {}, {} servo steps",
+        p_now * 1e-6,
+        params.isotropic_stress_mpa,
+        100.0 * params.stress_tolerance,
+        servo.window,
+        SERVO_WINDOW_TRANSITS,
+        servo.rounds,
+        100.0 * servo.drift,
+        steps_after_expansion,
+        EXPANSION_SOLID_FRACTION.max(phi_req),
+        s.step - steps_after_expansion
+    ));
+    if !servo.reached {
         notes.push(format!(
-            "servo ended at mean stress {:.3} MPa, target {} MPa",
+            "servo ended at mean stress {:.3} MPa, outside the target {} MPa ± {:.0} % after {} rounds",
             p_now * 1e-6,
-            params.isotropic_stress_mpa
+            params.isotropic_stress_mpa,
+            100.0 * params.stress_tolerance,
+            servo.rounds
         ));
     }
     if (radius_factor - 1.0).abs() > 0.05 {
@@ -466,26 +464,6 @@ pub fn pack(
     }
     obs.phase_times("dem.pack", &times);
     Ok(spec)
-}
-
-/// Σ over touching contacts of k_n·d², N·m (the servo's stiffness moment).
-fn stiffness_moment(s: &Solver) -> f64 {
-    let p = &s.particles;
-    let mut sum = 0.0;
-    for (k, pair) in s.contacts.pairs.iter().enumerate() {
-        if s.contacts.normal_n[k] > 0.0 {
-            let (i, j) = (pair[0] as usize, pair[1] as usize);
-            let d = (p.position_m[j] - p.position_m[i]).norm();
-            let pk = &s.table.pairs[PairKind::of(p.phase[i], p.phase[j]).index()];
-            sum += crate::solver::contacts::contact_normal_stiffness(
-                pk.contact_modulus_pa,
-                p.radius_m[i],
-                p.radius_m[j],
-            ) * d
-                * d;
-        }
-    }
-    sum
 }
 
 /// Bond the packed assembly and write the report.
@@ -527,5 +505,133 @@ fn finish(
         ice_fraction: 0.0,
         report,
         notes,
+    })
+}
+
+/// Solid fraction the radius expansion grows the particles to, past the
+/// jamming point of a frictionless packing in a cylinder (about 0.60–0.61
+/// of the nominal fraction here, measured); the servo then takes the radii
+/// back to the target stress.
+pub const EXPANSION_SOLID_FRACTION: f64 = 0.62;
+/// Wave transits of the specimen height in one averaging window of the servo.
+pub const SERVO_WINDOW_TRANSITS: u64 = 2;
+/// Largest number of servo corrections.
+pub const SERVO_MAX_ROUNDS: u32 = 60;
+/// Largest radius strain of one correction.
+const SERVO_LARGEST_STEP: f64 = 4e-3;
+/// Largest settling after the expansion, in windows.
+const SERVO_MAX_WINDOWS: u64 = 20;
+
+/// What the stress servo reached.
+struct ServoOutcome {
+    /// Time-averaged mean stress of the last window, Pa.
+    mean_pa: f64,
+    /// Relative change of the window mean over the last window.
+    drift: f64,
+    /// Product of the radius corrections.
+    radius_factor: f64,
+    /// Corrections made.
+    rounds: u32,
+    /// Window length, steps.
+    window: u64,
+    /// Whether the last window mean lies within the tolerance.
+    reached: bool,
+}
+
+/// Steps a compression wave takes along `height_m`: the long-wave speed of a
+/// chain of mean particles, c = 2R̄·√(k_n/m̄) (k_n of the linear rock-rock
+/// contact law), t = H/c, over the time step.
+fn transit_steps(s: &Solver, height_m: f64) -> u64 {
+    let p = &s.particles;
+    let n = p.len().max(1) as f64;
+    let r = p.radius_m.iter().sum::<f64>() / n;
+    let m = p.mass_kg.iter().sum::<f64>() / n;
+    let e = s.table.pairs[PairKind::RockRock.index()].contact_modulus_pa;
+    let k = crate::solver::contacts::contact_normal_stiffness(e, r, r);
+    let c = 2.0 * r * (k / m).sqrt();
+    ((height_m / c) / s.dt_s).ceil().max(1.0) as u64
+}
+
+/// The isotropic-stress servo on the time-averaged mean stress p̄ (means over
+/// windows of [`SERVO_WINDOW_TRANSITS`] wave transits, [`settle_mean_stress`];
+/// the unbalanced-force ratio of a frictionless packing stays near 0.3, so it
+/// cannot serve as the test). The expansion left the packing jammed well
+/// above the target; after it settles (window means within 5 %), Newton
+/// corrections of ln(radius factor) take p̄ down: the first from the affine
+/// estimate of the current pairs ([`affine_strain_for`]), then with the
+/// slope of the last measured change that stood out of the window noise
+/// (|Δp̄| > 2 × tolerance), halved when a step moved p̄ less than half way
+/// (the branch softens toward jamming). Each correction is measured on the
+/// second window after it (the first holds its transient); done when that
+/// mean lies within the tolerance. Near jamming the stress keeps creeping
+/// down at fixed radii (measured at 8,000 particles: 20–35 % a window at
+/// 0.1 MPa, frictionless or not), so the drift of the last window is reported.
+fn servo(s: &mut Solver, params: &PackParams, cyl: Cylinder) -> Result<ServoOutcome, DemError> {
+    let v = cyl.volume_m3();
+    let target = params.isotropic_stress_mpa * 1e6;
+    let tol = params.stress_tolerance * target;
+    let window = (SERVO_WINDOW_TRANSITS * transit_steps(s, cyl.height_m)).max(50);
+    let debug = std::env::var_os("FROSTROCK_DEM_DEBUG").is_some();
+    let first = settle_mean_stress(s, v, window, target, 0.0, f64::INFINITY, window)?;
+    let band = 0.05 * first.mean_pa.max(target);
+    let cap = SERVO_MAX_WINDOWS * window;
+    let mut st = settle_mean_stress(s, v, window, target, band, f64::INFINITY, cap)?;
+    let mut x = 0.0f64; // ln of the radius factor applied so far
+    let mut rounds = 0u32;
+    let mut last: Option<(f64, f64)> = None;
+    let mut slope: Option<f64> = None;
+    let reached = loop {
+        let p = st.mean_pa;
+        if debug {
+            eprintln!(
+                "servo round {rounds} step {} window {window} ln f {x:.5e} p {p:.4e} prev {:.4e} slope {slope:?}",
+                s.step, st.previous_pa
+            );
+        }
+        if (p - target).abs() <= tol {
+            break true;
+        }
+        if rounds >= SERVO_MAX_ROUNDS {
+            break false;
+        }
+        rounds += 1;
+        if let Some((xp, pp)) = last {
+            let k = (p - pp) / (x - xp);
+            if (p - pp).abs() > 2.0 * tol && k.is_finite() && k > 0.0 {
+                slope = Some(k);
+            } else if (p - pp) / (target - pp) < 0.5 && (p < target) == (pp < target) {
+                slope = slope.map(|k| 0.5 * k);
+            }
+        }
+        let lim = SERVO_LARGEST_STEP;
+        let dx = match slope {
+            Some(k) => ((target - p) / k).clamp(-lim, lim),
+            None => {
+                let now = affine_mean_stress_pa(s, v, 0.0);
+                let goal = (now + target - p).max(0.02 * target);
+                affine_strain_for(s, v, goal, -lim, lim).ln_1p()
+            }
+        };
+        last = Some((x, p));
+        x += dx;
+        let eps = dx.exp_m1();
+        for r in s.particles.radius_m.iter_mut() {
+            *r *= 1.0 + eps;
+        }
+        s.refresh_contact_coefficients();
+        // Two windows, never "settled" (band −1): the second is the measure.
+        st = settle_mean_stress(s, v, window, target, -1.0, f64::INFINITY, 2 * window)?;
+    };
+    Ok(ServoOutcome {
+        mean_pa: st.mean_pa,
+        drift: if st.previous_pa.is_finite() && st.mean_pa != 0.0 {
+            (st.mean_pa - st.previous_pa) / st.mean_pa
+        } else {
+            0.0
+        },
+        radius_factor: x.exp(),
+        rounds,
+        window,
+        reached,
     })
 }
