@@ -83,7 +83,7 @@ pub(super) fn refine_em(
             sw += w;
             m += *p * w;
         }
-        if !(sw > MIN_CRACKS as f64 * 0.5) {
+        if sw.is_nan() || sw <= MIN_CRACKS as f64 * 0.5 {
             return None;
         }
         m = m * (1.0 / sw);

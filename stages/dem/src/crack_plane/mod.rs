@@ -102,9 +102,8 @@ impl CrackPlaneParams {
             }
         }
         if let Some(c) = self.cylinder {
-            if !(c.radius_m.is_finite() && c.radius_m > 0.0)
-                || !(c.height_m.is_finite() && c.height_m > 0.0)
-            {
+            let positive = |v: f64| v.is_finite() && v > 0.0;
+            if !(positive(c.radius_m) && positive(c.height_m)) {
                 return Err(ParamError::new(
                     "cylinder",
                     format!("radius and height must be positive, got {c:?}"),
