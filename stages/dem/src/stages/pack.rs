@@ -512,13 +512,15 @@ fn finish(
 /// jamming point of a frictionless packing in a cylinder (about 0.60–0.61
 /// of the nominal fraction here, measured); the servo then takes the radii
 /// back to the target stress.
-pub const EXPANSION_SOLID_FRACTION: f64 = 0.62;
+pub const EXPANSION_SOLID_FRACTION: f64 = 0.63;
 /// Wave transits of the specimen height in one averaging window of the servo.
 pub const SERVO_WINDOW_TRANSITS: u64 = 2;
 /// Largest number of servo corrections.
 pub const SERVO_MAX_ROUNDS: u32 = 60;
 /// Largest radius strain of one correction.
 const SERVO_LARGEST_STEP: f64 = 4e-3;
+/// Largest factor by which one correction aims to lower the stress.
+const SERVO_DESCENT: f64 = 5.0;
 /// Largest settling after the expansion, in windows.
 const SERVO_MAX_WINDOWS: u64 = 20;
 
@@ -561,7 +563,9 @@ fn transit_steps(s: &Solver, height_m: f64) -> u64 {
 /// estimate of the current pairs ([`affine_strain_for`]), then with the
 /// slope of the last measured change that stood out of the window noise
 /// (|Δp̄| > 2 × tolerance), halved when a step moved p̄ less than half way
-/// (the branch softens toward jamming). Each correction is measured on the
+/// (the branch softens toward jamming); from above, each correction aims at
+/// most a factor [`SERVO_DESCENT`] down (a shrink that unjams the packing
+/// costs several rounds to undo: seen at 65,000 particles). Each correction is measured on the
 /// second window after it (the first holds its transient); done when that
 /// mean lies within the tolerance. Near jamming the stress keeps creeping
 /// down at fixed radii (measured at 8,000 particles: 20–35 % a window at
@@ -578,7 +582,7 @@ fn servo(s: &mut Solver, params: &PackParams, cyl: Cylinder) -> Result<ServoOutc
     let mut st = settle_mean_stress(s, v, window, target, band, f64::INFINITY, cap)?;
     let mut x = 0.0f64; // ln of the radius factor applied so far
     let mut rounds = 0u32;
-    let mut last: Option<(f64, f64)> = None;
+    let mut last: Option<(f64, f64, f64)> = None; // (ln f, p̄, aimed p̄)
     let mut slope: Option<f64> = None;
     let reached = loop {
         let p = st.mean_pa;
@@ -595,24 +599,31 @@ fn servo(s: &mut Solver, params: &PackParams, cyl: Cylinder) -> Result<ServoOutc
             break false;
         }
         rounds += 1;
-        if let Some((xp, pp)) = last {
+        if let Some((xp, pp, ap)) = last {
             let k = (p - pp) / (x - xp);
             if (p - pp).abs() > 2.0 * tol && k.is_finite() && k > 0.0 {
                 slope = Some(k);
-            } else if (p - pp) / (target - pp) < 0.5 && (p < target) == (pp < target) {
+            } else if (p - pp) / (ap - pp) < 0.5 && (p < target) == (pp < target) {
                 slope = slope.map(|k| 0.5 * k);
             }
         }
+        // From above, at most a factor SERVO_DESCENT down a correction: a
+        // shrink that unjams the packing costs several rounds to undo.
+        let aim = if p > target {
+            target.max(p / SERVO_DESCENT)
+        } else {
+            target
+        };
         let lim = SERVO_LARGEST_STEP;
         let dx = match slope {
-            Some(k) => ((target - p) / k).clamp(-lim, lim),
+            Some(k) => ((aim - p) / k).clamp(-lim, lim),
             None => {
                 let now = affine_mean_stress_pa(s, v, 0.0);
-                let goal = (now + target - p).max(0.02 * target);
+                let goal = (now + aim - p).max(0.02 * target);
                 affine_strain_for(s, v, goal, -lim, lim).ln_1p()
             }
         };
-        last = Some((x, p));
+        last = Some((x, p, aim));
         x += dx;
         let eps = dx.exp_m1();
         for r in s.particles.radius_m.iter_mut() {
