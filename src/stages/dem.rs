@@ -41,10 +41,21 @@ fn specimen_input(inputs: &Inputs, name: &str) -> Result<Arc<Specimen>, StageErr
 
 const SPECIMEN_TYPES: &[&str] = &["Specimen", "FrozenSpecimen"];
 
-/// Version of every stage that runs the solver. 2: the fused contact + bond
-/// pass (same physics, another fixed summation order, so results moved in
-/// the last bits and old cache entries must not be served).
-const SOLVER_VERSION: &str = "2";
+/// The DEM solver's version as a literal, for `concat!` in the versions of
+/// the stages that run it (here and `shpb.impact`). 2: the fused contact +
+/// bond pass (same physics, another fixed summation order, so results moved
+/// in the last bits). 3: `dem.pack`'s servo on the time-averaged stress and
+/// `dem.ucs`'s main-crack detector (the densest-slab search). Old cache
+/// entries must not be served after either.
+macro_rules! dem_solver_version {
+    () => {
+        "3"
+    };
+}
+pub(crate) use dem_solver_version;
+
+/// Version of every stage that runs the solver.
+const SOLVER_VERSION: &str = dem_solver_version!();
 
 /// The optional `material` input of `dem.freeze` and `dem.ucs`.
 const MATERIAL_INPUT: InputSpec = InputSpec {
