@@ -151,7 +151,8 @@ pub struct UcsResult {
     pub shear_cracks: u64,
     /// Angle between the main crack plane and the axis, degrees.
     pub main_crack_angle_deg: Option<f64>,
-    /// Planarity of the crack cloud (1 = one plane, 0 = no plane).
+    /// Quality of the main crack plane, [0, 1]: the share of the cracks on
+    /// it beyond a uniform spread ([`crate::crack_plane::find_main_crack`]).
     pub crack_planarity: Option<f64>,
     /// Largest platen stress mismatch before the peak (above 20 % of peak).
     pub platen_mismatch: f64,
@@ -368,6 +369,9 @@ pub fn ucs(
     let el: Vec<f64> = band.iter().map(|&k| c.lateral_strain[k]).collect();
     let nu = slope_where(&ea, &el, |_, _| true);
     let plane = main_crack_plane(&s.cracks);
+    if let Some((angle, q)) = plane {
+        notes.push(crack_note(angle, q));
+    }
     if params.density_scale > 1.0 {
         notes.push(format!(
             "density scaled by {} (time step ×{:.2})",
@@ -395,4 +399,38 @@ pub fn ucs(
         curve: c,
         notes,
     })
+}
+
+/// The brief's main crack: "near 45° to the axis".
+pub const BRIEF_MAIN_CRACK_DEG: f64 = 45.0;
+
+/// What the main crack's angle θ to the axis means: Mohr–Coulomb puts the
+/// shear plane at 45° − φ/2 to σ1 (the Coulomb criterion; Jaeger, Cook & Zimmerman 2007), so
+/// θ reads as an effective internal friction angle φ = 90° − 2θ, and the
+/// brief's 45° as φ = 0.
+pub fn crack_note(angle_deg: f64, quality: f64) -> String {
+    let phi = 90.0 - 2.0 * angle_deg;
+    let mut n = format!(
+        "main crack at {angle_deg:.1}° to the axis (quality {quality:.2}); Mohr–Coulomb (plane at 45° − φ/2 to σ1) reads it as an effective friction angle φ ≈ {phi:.0}°"
+    );
+    if (angle_deg - BRIEF_MAIN_CRACK_DEG).abs() > 5.0 {
+        n += &format!(
+            "; the study reports ~{BRIEF_MAIN_CRACK_DEG:.0}°, which needs φ = 0 (a frictionless shear plane): the model's angle is the physics of its friction, not fitted to the figure"
+        );
+    }
+    n
+}
+
+#[cfg(test)]
+mod crack_note_tests {
+    use super::crack_note;
+
+    #[test]
+    fn the_note_reads_the_angle_as_a_friction_angle_and_flags_the_study_gap() {
+        let n = crack_note(35.0, 0.25);
+        assert!(n.contains("35.0°") && n.contains("φ ≈ 20°"), "{n}");
+        assert!(n.contains("study reports ~45°"), "{n}");
+        let n = crack_note(44.0, 0.3);
+        assert!(n.contains("φ ≈ 2°") && !n.contains("study reports"), "{n}");
+    }
 }
