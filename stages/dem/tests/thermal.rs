@@ -174,4 +174,22 @@ fn physical_growth_adds_the_ice_volume_and_the_study_law_does_not() {
     );
     assert!(phys.steps[2].max_contact_force_n > study.steps[2].max_contact_force_n);
     assert!(phys.notes[0].contains("physical") && study.notes[0].contains("study_linear"));
+    // The contact (overlap lens) volume is defined from the first step: the
+    // packed specimen's particles overlap before any force is computed.
+    for r in [&phys, &study] {
+        assert!(r.steps.iter().all(|s| s.contact_volume_change.is_some()));
+        assert!(!r
+            .notes
+            .iter()
+            .any(|n| n.contains("contact volume change undefined")));
+    }
+    // Growing ice presses the water particles into their neighbours; the
+    // study's law shrinks them: more overlap volume against less.
+    let cv = |r: &frostrock_dem::FrozenSpecimen| r.steps[2].contact_volume_change.unwrap();
+    assert!(
+        cv(&phys) > 0.0 && cv(&phys) > cv(&study),
+        "{} vs {}",
+        cv(&phys),
+        cv(&study)
+    );
 }

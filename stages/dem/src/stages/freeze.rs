@@ -263,13 +263,17 @@ pub struct FrozenSpecimen {
     pub notes: Vec<String>,
 }
 
+/// Σ over the overlapping Verlet pairs of the lens volume π·δ²·(3r̄ − δ)/3, m³
+/// (δ = R_i + R_j − |x_j − x_i| > 0, r̄ the smaller radius). Overlap is read
+/// from the geometry, not from the last step's contact forces, so the value
+/// is defined before the first step too.
 fn lens_volume(s: &Solver) -> f64 {
     let p = &s.particles;
     let mut v = 0.0;
-    for (k, pair) in s.contacts.pairs.iter().enumerate() {
-        if s.contacts.normal_n[k] > 0.0 {
-            let (i, j) = (pair[0] as usize, pair[1] as usize);
-            let d = p.radius_m[i] + p.radius_m[j] - (p.position_m[j] - p.position_m[i]).norm();
+    for pair in &s.contacts.pairs {
+        let (i, j) = (pair[0] as usize, pair[1] as usize);
+        let d = p.radius_m[i] + p.radius_m[j] - (p.position_m[j] - p.position_m[i]).norm();
+        if d > 0.0 {
             let rb = p.radius_m[i].min(p.radius_m[j]);
             v += std::f64::consts::PI * d * d * (3.0 * rb - d) / 3.0;
         }
