@@ -45,11 +45,13 @@ const SPECIMEN_TYPES: &[&str] = &["Specimen", "FrozenSpecimen"];
 /// the stages that run it (here and `shpb.impact`). 2: the fused contact +
 /// bond pass (same physics, another fixed summation order, so results moved
 /// in the last bits). 3: `dem.pack`'s servo on the time-averaged stress and
-/// `dem.ucs`'s main-crack detector (the densest-slab search). Old cache
-/// entries must not be served after either.
+/// `dem.ucs`'s main-crack detector (the densest-slab search). 4: `dem.pack`
+/// numbers its particles in Z-order (same physics, another particle order,
+/// so results moved in the last bits; the pipeline's solver runs ~2× faster
+/// at 65,000 particles). Old cache entries must not be served after any.
 macro_rules! dem_solver_version {
     () => {
-        "3"
+        "4"
     };
 }
 pub(crate) use dem_solver_version;

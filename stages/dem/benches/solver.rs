@@ -12,7 +12,7 @@ fn step(c: &mut Criterion) {
     pp.expansion_steps = 800;
     let sp = pack(&pp, 1, &mut ()).expect("pack");
     let n = sp.particles.len();
-    let (mut s, _, _) = loaded_solver(&sp, &sp.material, 0.7, 1.0).expect("solver");
+    let (mut s, _, _) = loaded_solver(&sp, &sp.material, 0.7, 1.0, 1.0).expect("solver");
     let v = sp.cylinder.height_m;
     s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
     s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);

@@ -249,7 +249,13 @@ pub fn bench(
         Some((name, bytes)) => parse_packing(name, bytes, &MaterialParams::default())?,
         None => pack(&bench_pack_params(params.particles), seed, &mut ())?,
     };
-    let (mut s, _, _) = loaded_solver(&spec, &spec.material, crate::solver::DEFAULT_DAMPING, 1.0)?;
+    let (mut s, _, _) = loaded_solver(
+        &spec,
+        &spec.material,
+        crate::solver::DEFAULT_DAMPING,
+        1.0,
+        1.0,
+    )?;
     let h0 = spec.cylinder.height_m;
     let v = params.strain_rate_per_s * h0;
     s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);

@@ -13,6 +13,7 @@ pub mod bench;
 pub mod crack_plane;
 pub mod error;
 pub mod material;
+pub mod order;
 pub mod particles;
 pub mod solver;
 pub mod vec3;

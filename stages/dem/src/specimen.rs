@@ -2,6 +2,7 @@
 //! material) with its packing report. `dem.freeze` and `dem.ucs` take it.
 
 use crate::material::MaterialParams;
+use crate::order::spatial_order;
 use crate::particles::{PairKind, ParticleSet, Phase};
 use crate::solver::bonds::{BondRecord, BondStatus};
 use schemars::JsonSchema;
@@ -70,6 +71,17 @@ pub struct Specimen {
 }
 
 impl Specimen {
+    /// Read a specimen from the JSON of a `Specimen` artifact or of a
+    /// `FrozenSpecimen` (its specimen at the end of the path), as a
+    /// pipeline's cache stores them; the error says which failed.
+    pub fn from_artifact_json(text: &str) -> Result<Specimen, String> {
+        match serde_json::from_str::<crate::stages::freeze::FrozenSpecimen>(text) {
+            Ok(f) => Ok(f.specimen),
+            Err(_) => serde_json::from_str(text)
+                .map_err(|e| format!("neither a FrozenSpecimen nor a Specimen: {e}")),
+        }
+    }
+
     /// Intact bonds of each pair kind.
     pub fn intact_bond_counts(&self) -> [u64; 3] {
         let mut c = [0u64; 3];
@@ -88,19 +100,6 @@ impl Specimen {
     }
 }
 
-/// Interleave the low 21 bits of three integers (a Morton / Z-order key).
-fn morton(x: u64, y: u64, z: u64) -> u64 {
-    fn spread(mut v: u64) -> u64 {
-        v &= 0x1f_ffff;
-        v = (v | v << 32) & 0x1f00000000ffff;
-        v = (v | v << 16) & 0x1f0000ff0000ff;
-        v = (v | v << 8) & 0x100f00f00f00f00f;
-        v = (v | v << 4) & 0x10c30c30c30c30c3;
-        (v | v << 2) & 0x1249249249249249
-    }
-    spread(x) | spread(y) << 1 | spread(z) << 2
-}
-
 impl Specimen {
     /// The same specimen with particles renumbered in Z-order of cells of one
     /// diameter, so that neighbours sit close in memory (a large speed-up of
@@ -113,37 +112,12 @@ impl Specimen {
             return self;
         }
         let h = 2.0 * p.radius_m.iter().cloned().fold(0.0, f64::max).max(1e-12);
-        let lo = p.position_m.iter().fold(
-            crate::vec3::Vec3::new(f64::MAX, f64::MAX, f64::MAX),
-            |a, x| crate::vec3::Vec3::new(a.x.min(x.x), a.y.min(x.y), a.z.min(x.z)),
-        );
-        let mut order: Vec<(u64, u32)> = p
-            .position_m
-            .iter()
-            .enumerate()
-            .map(|(i, x)| {
-                let c = |v: f64, l: f64| ((v - l) / h).max(0.0) as u64;
-                (morton(c(x.x, lo.x), c(x.y, lo.y), c(x.z, lo.z)), i as u32)
-            })
-            .collect();
-        order.sort_unstable();
+        let order = spatial_order(&p.position_m, h);
         let mut new_of_old = vec![0u32; n];
-        for (new, (_, old)) in order.iter().enumerate() {
-            new_of_old[*old as usize] = new as u32;
+        for (new, &old) in order.iter().enumerate() {
+            new_of_old[old as usize] = new as u32;
         }
-        fn perm<T: Copy>(order: &[(u64, u32)], v: &[T]) -> Vec<T> {
-            order.iter().map(|(_, o)| v[*o as usize]).collect()
-        }
-        let q = ParticleSet {
-            position_m: perm(&order, &p.position_m),
-            velocity_m_per_s: perm(&order, &p.velocity_m_per_s),
-            angular_velocity_rad_per_s: perm(&order, &p.angular_velocity_rad_per_s),
-            radius_m: perm(&order, &p.radius_m),
-            reference_radius_m: perm(&order, &p.reference_radius_m),
-            mass_kg: perm(&order, &p.mass_kg),
-            phase: perm(&order, &p.phase),
-            temperature_k: perm(&order, &p.temperature_k),
-        };
+        let q = p.permuted(&order);
         self.particles = q;
         for b in &mut self.bonds {
             let (a, c) = (
@@ -151,10 +125,13 @@ impl Specimen {
                 new_of_old[b.ends[1] as usize],
             );
             if a > c {
-                // Swapping ends flips the sign convention of the vector state.
+                // Swapping ends reverses the bond axis n and which particle is
+                // "second": the shear force and bending moment (vectors on the
+                // second particle) change sign; the twist, a scalar along n
+                // on the second particle, does not (its vector n·M̄_t on the
+                // new second is −(n·M̄_t) on the old one, as it should be).
                 b.shear_force_n = -b.shear_force_n;
                 b.bending_moment_n_m = -b.bending_moment_n_m;
-                b.twist_moment_n_m = -b.twist_moment_n_m;
                 b.ends = [c, a];
             } else {
                 b.ends = [a, c];

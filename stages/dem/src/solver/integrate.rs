@@ -76,8 +76,9 @@ pub struct IntegrateInput<'a> {
     pub damping: f64,
     /// Domain box (lower, upper corner), m.
     pub domain: (Vec3, Vec3),
-    /// Per-particle mass multiplier (density scaling), 1 when not scaled.
-    pub mass_scale: f64,
+    /// Inertial over physical mass per particle (density and selective mass
+    /// scaling), 1 when not scaled.
+    pub mass_factor: &'a [f64],
     /// Verlet reference positions (for [`IntegrateFlags::moved2_m2`]); empty
     /// when their count differs from the particles'.
     pub verlet_ref: &'a [Vec3],
@@ -93,6 +94,7 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
     let n = p.len();
     let mass = &p.mass_kg[..n];
     let rref = &p.reference_radius_m[..n];
+    let mfac = &inp.mass_factor[..n];
     let ext = &inp.ext_force[..n];
     let firsts = &inp.pairs.2[..n];
     let xref = (inp.verlet_ref.len() == n).then_some(inp.verlet_ref);
@@ -120,7 +122,7 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                     .0
                     .gather(inp.pairs.1, &firsts[i], i, &mut f, &mut t);
                 *fout = f;
-                let m = mass[i] * inp.mass_scale;
+                let m = mass[i] * mfac[i];
                 let inertia = 0.4 * m * rref[i] * rref[i];
                 let fd = damping(f, *v, alpha);
                 let td = damping(t, *w, alpha);

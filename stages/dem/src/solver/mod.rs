@@ -13,6 +13,7 @@ pub mod bonds;
 pub mod contacts;
 pub mod dissipation;
 pub mod integrate;
+pub mod mass_scaling;
 pub mod measure;
 pub mod neighbours;
 pub mod pairs;
@@ -67,6 +68,10 @@ pub struct SolverConfig {
     pub energy_tolerance: f64,
     /// Mass multiplier for density scaling (1 = none).
     pub mass_scale: f64,
+    /// Time-step gain of selective mass scaling ([`mass_scaling`]), ≥ 1
+    /// (1 = none): the particles whose own critical step is below this times
+    /// the smallest get just enough inertial mass to reach it, at the start.
+    pub mass_scaling_gain: f64,
 }
 
 impl SolverConfig {
@@ -95,6 +100,7 @@ impl SolverConfig {
             energy_check_interval: 200,
             energy_tolerance: 0.25,
             mass_scale: 1.0,
+            mass_scaling_gain: 1.0,
         }
     }
 }
@@ -201,6 +207,11 @@ pub struct Solver {
     /// Energy put into the system so far (initial + wall work + booked
     /// external changes), J; the same as `dissipation().input_j()`.
     pub energy_budget_j: f64,
+    /// What selective mass scaling did (nothing unless `mass_scaling_gain` > 1).
+    pub mass_scaling: mass_scaling::MassScaling,
+    /// Inertial mass over physical mass of each particle (density scaling
+    /// times the selective factor).
+    mass_factor: Vec<f64>,
     dissipation: Dissipation,
     verlet: VerletList,
     links: PairLinks,
@@ -240,6 +251,7 @@ impl Solver {
         }
         let table = PairTable::new(&material, ice_fraction);
         let bonds = BondSet::new(bond_records, &particles, &table);
+        let mass_factor = vec![config.mass_scale; n];
         let mut s = Solver {
             verlet: VerletList::new(config.skin_m),
             links: PairLinks::default(),
@@ -262,11 +274,27 @@ impl Solver {
             cracks: Vec::new(),
             times: PhaseTimes::default(),
             energy_budget_j: 0.0,
+            mass_scaling: mass_scaling::MassScaling::default(),
+            mass_factor,
             dissipation: Dissipation::default(),
             stale: true,
             moved2: None,
         };
         s.rebuild()?;
+        if s.config.mass_scaling_gain > 1.0 {
+            let own = stability::per_particle_critical_dt(&s);
+            let (f, rep) = mass_scaling::selective_factors(
+                &own,
+                &s.particles.mass_kg,
+                s.config.mass_scaling_gain,
+            );
+            for (m, k) in s.mass_factor.iter_mut().zip(f) {
+                *m *= k;
+            }
+            s.mass_scaling = rep;
+            s.stale = true;
+            s.rebuild()?;
+        }
         s.energy_budget_j = s.energy().total_j();
         s.dissipation.initial_j = s.energy_budget_j;
         Ok(s)
@@ -383,7 +411,7 @@ impl Solver {
             dt_s: self.dt_s,
             damping: self.config.damping,
             domain: self.config.domain,
-            mass_scale: self.config.mass_scale,
+            mass_factor: &self.mass_factor,
             verlet_ref: self.verlet.reference_positions(),
         };
         let flags = integrate::integrate(&mut self.particles, &inp, &mut self.force);
@@ -425,12 +453,12 @@ impl Solver {
     /// All energy terms now (deterministic sums).
     pub fn energy(&self) -> EnergyReport {
         let p = &self.particles;
-        let ms = self.config.mass_scale;
+        let ms = &self.mass_factor;
         let kinetic_j = par::det_sum(p.len(), |i| {
-            0.5 * p.mass_kg[i] * ms * p.velocity_m_per_s[i].norm2()
+            0.5 * p.mass_kg[i] * ms[i] * p.velocity_m_per_s[i].norm2()
         });
         let rotational_j = par::det_sum(p.len(), |i| {
-            0.5 * p.inertia(i) * ms * p.angular_velocity_rad_per_s[i].norm2()
+            0.5 * p.inertia(i) * ms[i] * p.angular_velocity_rad_per_s[i].norm2()
         });
         let mut wall_j = 0.0;
         for w in &self.walls {

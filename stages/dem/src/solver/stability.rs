@@ -21,6 +21,20 @@ use rayon::prelude::*;
 
 /// The critical time step of the current contacts, bonds and walls, s.
 pub fn critical_time_step(s: &Solver) -> f64 {
+    let dt = per_particle_critical_dt(s)
+        .into_par_iter()
+        .with_min_len(512)
+        .reduce(|| f64::INFINITY, f64::min);
+    if dt.is_finite() {
+        dt
+    } else {
+        1e-6
+    }
+}
+
+/// Each particle's own critical time step min(√(2·m_i/k_t), √(2·I_i/k_r)), s
+/// (see the module doc; infinite for a particle with no stiffness at all).
+pub fn per_particle_critical_dt(s: &Solver) -> Vec<f64> {
     let p = &s.particles;
     let n = p.len();
     let mut wall_k = vec![0.0; n];
@@ -32,8 +46,8 @@ pub fn critical_time_step(s: &Solver) -> f64 {
     let c = &s.contacts;
     let b = &s.bonds;
     let table = &s.table;
-    let ms = s.config.mass_scale;
-    let dt = (0..n)
+    let ms = &s.mass_factor;
+    (0..n)
         .into_par_iter()
         .with_min_len(512)
         .map(|i| {
@@ -66,8 +80,8 @@ pub fn critical_time_step(s: &Solver) -> f64 {
             let ks_own = kn_own * own.contact_shear_fraction;
             kt = kt.max(kn_own + ks_own);
             kr = kr.max(ks_own * 2.0 * ri * ri);
-            let m = p.mass_kg[i] * ms;
-            let inertia = p.inertia(i) * ms;
+            let m = p.mass_kg[i] * ms[i];
+            let inertia = p.inertia(i) * ms[i];
             let dt_t = if kt > 0.0 {
                 (2.0 * m / kt).sqrt()
             } else {
@@ -80,12 +94,7 @@ pub fn critical_time_step(s: &Solver) -> f64 {
             };
             dt_t.min(dt_r)
         })
-        .reduce(|| f64::INFINITY, f64::min);
-    if dt.is_finite() {
-        dt
-    } else {
-        1e-6
-    }
+        .collect()
 }
 
 /// Run-time checks after a step.

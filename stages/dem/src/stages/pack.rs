@@ -356,6 +356,15 @@ pub fn pack(
         parts.mass_kg[i] = rho * sphere_volume(final_r[i]);
         parts.reference_radius_m[i] = final_r[i];
     }
+    // Renumber in Z-order so that neighbours sit near in memory (the
+    // expansion moves particles by about a radius, so the order stays local;
+    // the finished specimen is sorted again).
+    let order = crate::order::spatial_order(
+        &parts.position_m,
+        2.0 * final_r.iter().cloned().fold(0.0, f64::max),
+    );
+    let parts = parts.permuted(&order);
+    let final_r: Vec<f64> = order.iter().map(|&o| final_r[o as usize]).collect();
     let e_wall = m.rock_rock.contact_modulus_gpa * 1e9;
     let walls = vec![
         Wall::new(
@@ -505,7 +514,8 @@ fn finish(
         ice_fraction: 0.0,
         report,
         notes,
-    })
+    }
+    .spatially_sorted())
 }
 
 /// Solid fraction the radius expansion grows the particles to, past the

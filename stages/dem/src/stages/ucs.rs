@@ -15,6 +15,7 @@ use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::solver::bonds::BondStatus;
+use crate::solver::mass_scaling::MassScaling;
 use crate::solver::measure::relax;
 use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{Crack, Solver, SolverConfig};
@@ -56,6 +57,14 @@ pub struct UcsParams {
     /// step grows by √s, the wave speed falls by √s. Range [1, 1e6].
     #[schemars(range(min = 1.0, max = 1000000.0))]
     pub density_scale: f64,
+    /// Time-step gain of selective mass scaling, ≥ 1 (default 1 = none): the
+    /// particles whose own critical step is below this times the smallest
+    /// (at 65,000 saturated particles: the light, ice-stiffened water
+    /// particles) get just enough inertial mass to reach it, so the run takes
+    /// 1/gain of the steps; the added mass is reported
+    /// ([`crate::solver::mass_scaling`]). Range [1, 4].
+    #[schemars(range(min = 1.0, max = 4.0))]
+    pub mass_scaling_gain: f64,
     /// Largest accepted platen stress mismatch |σ_top − σ_bottom|/σ before the
     /// peak (default [`DEFAULT_QUASI_STATIC_TOLERANCE`]). Range (0, 1].
     #[schemars(range(min = 0.0, max = 1.0))]
@@ -75,6 +84,7 @@ impl Default for UcsParams {
             post_peak_fraction: DEFAULT_POST_PEAK_FRACTION,
             damping: crate::solver::DEFAULT_DAMPING,
             density_scale: 1.0,
+            mass_scaling_gain: 1.0,
             quasi_static_tolerance: DEFAULT_QUASI_STATIC_TOLERANCE,
             samples: DEFAULT_SAMPLES,
             material: None,
@@ -90,6 +100,7 @@ impl UcsParams {
         check_range("post_peak_fraction", self.post_peak_fraction, 0.0, 0.99)?;
         check_range("damping", self.damping, 0.0, 0.99)?;
         check_range("density_scale", self.density_scale, 1.0, 1e6)?;
+        check_range("mass_scaling_gain", self.mass_scaling_gain, 1.0, 4.0)?;
         check_range(
             "quasi_static_tolerance",
             self.quasi_static_tolerance,
@@ -160,6 +171,9 @@ pub struct UcsResult {
     pub quasi_static: bool,
     /// Density scale used (1 = none).
     pub density_scale: f64,
+    /// What selective mass scaling did (gain 1: nothing).
+    #[serde(default)]
+    pub mass_scaling: MassScaling,
     /// Strain rate, 1/s.
     pub strain_rate_per_s: f64,
     /// Mechanical steps of the loading.
@@ -178,6 +192,7 @@ pub fn loaded_solver(
     material: &MaterialParams,
     damping: f64,
     density_scale: f64,
+    mass_scaling_gain: f64,
 ) -> Result<(Solver, f64, f64), DemError> {
     let p = &spec.particles;
     let mut zlo = f64::MAX;
@@ -206,6 +221,7 @@ pub fn loaded_solver(
     let mut cfg = SolverConfig::for_particles(p);
     cfg.damping = damping;
     cfg.mass_scale = density_scale;
+    cfg.mass_scaling_gain = mass_scaling_gain;
     let s = Solver::new(
         p.clone(),
         spec.bonds.clone(),
@@ -235,7 +251,13 @@ pub fn ucs(
         .material
         .clone()
         .unwrap_or_else(|| spec.material.clone());
-    let (mut s, _, _) = loaded_solver(spec, &material, params.damping, params.density_scale)?;
+    let (mut s, _, _) = loaded_solver(
+        spec,
+        &material,
+        params.damping,
+        params.density_scale,
+        params.mass_scaling_gain,
+    )?;
     let mut notes = Vec::new();
     // Let the locked-in packing stress settle against the platens first.
     relax(&mut s, 1e-3, 5000)?;
@@ -372,6 +394,7 @@ pub fn ucs(
     if let Some((angle, q)) = plane {
         notes.push(crack_note(angle, q));
     }
+    notes.extend(crate::solver::mass_scaling::note(&s.mass_scaling));
     if params.density_scale > 1.0 {
         notes.push(format!(
             "density scaled by {} (time step ×{:.2})",
@@ -392,6 +415,7 @@ pub fn ucs(
         platen_mismatch: mismatch,
         quasi_static: quasi,
         density_scale: params.density_scale,
+        mass_scaling: s.mass_scaling,
         strain_rate_per_s: params.strain_rate_per_s,
         steps: s.step - start,
         time_step_s: s.dt_s,
