@@ -4,5 +4,6 @@ pub mod bonding;
 pub mod calibrate;
 pub mod freeze;
 pub mod pack;
+pub mod servo;
 pub mod transient;
 pub mod ucs;
