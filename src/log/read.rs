@@ -411,10 +411,18 @@ mod tests {
         if let Ok(log) = read_run(&p) {
             assert!(!log.complete && log.nodes.is_empty());
         }
-        // Flipped bytes anywhere in a real log: an error or a prefix of the nodes.
+        // Flipped bytes anywhere in a real log: an error or a prefix of the
+        // nodes; among them the opcode of each node's chunk (the first byte
+        // after the previous node's), which must not turn the chunk into a
+        // skippable unknown record.
         let fx = write_fixture(&dir, 10);
         let good = std::fs::read(&fx.path).unwrap();
-        for pos in (0..good.len()).step_by(37) {
+        let opcodes = fx.after_node[..fx.after_node.len() - 1].iter();
+        assert!(opcodes.clone().all(|&p| good[p as usize] == 0x06));
+        let flips = (0..good.len())
+            .step_by(37)
+            .chain(opcodes.map(|&p| p as usize));
+        for pos in flips {
             let mut bad = good.clone();
             bad[pos] ^= 0x5A;
             std::fs::write(&p, &bad).unwrap();

@@ -6,7 +6,10 @@
 //! complete and all its records decode (its CRC is checked by the MCAP
 //! chunk reader), so a chunk cut by the end of the file is dropped whole.
 //! The scan stops at the first record that cannot be read; everything
-//! before it is delivered.
+//! before it is delivered. A record of unknown opcode counts as unreadable:
+//! MCAP lets readers skip those, but frostrock writes none, so one is a
+//! damaged opcode, and skipping it (a chunk whose opcode byte was hit) would
+//! drop a node from the middle of the log instead of giving a prefix.
 
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
@@ -98,9 +101,12 @@ fn scan_while(
                 reader.notify_read(n);
             }
             Ok(LinearReadEvent::Record { data, opcode }) => {
-                let Ok(record) = mcap::parse_record(opcode, data) else {
-                    stopped_early = true;
-                    break;
+                let record = match mcap::parse_record(opcode, data) {
+                    Ok(Record::Unknown { .. }) | Err(_) => {
+                        stopped_early = true;
+                        break;
+                    }
+                    Ok(r) => r,
                 };
                 if matches!(record, Record::Chunk { .. }) {
                     continue;
