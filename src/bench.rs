@@ -255,6 +255,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                         compute_s: None,
                         error: None,
                         files: vec![],
+                        phase_times_s: Default::default(),
                     };
                     w.node_finished(&rec, Some(&artifact), None, &series)
                         .map_err(|e| AppError::Failed(e.to_string()))?;

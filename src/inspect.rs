@@ -1,5 +1,7 @@
 //! `frostrock inspect RUN.mcap`: what a log holds, as text or JSON; one
-//! node's artifact; one recorded series as CSV.
+//! node's artifact; one recorded series as CSV. The text lists, after the
+//! nodes, where each computed node's time went per solver phase (from its
+//! record's `phase_times_s`, which DEM stages fill).
 
 use std::path::Path;
 
@@ -20,6 +22,7 @@ pub fn summary_json(path: &Path) -> Result<serde_json::Value, AppError> {
         "nodes": run.nodes.iter().map(|n| serde_json::json!({
             "id": n.id, "stage": n.stage, "stage_version": n.stage_version, "axes": n.axes, "cache": n.cache,
             "seconds": n.seconds, "output": n.output_hash, "inputs": n.inputs, "files": n.files, "error": n.error, "params": n.params,
+            "phase_times_s": n.phase_times_s,
         })).collect::<Vec<_>>(),
         "channels": run.channels,
         "attachments": run.attachments,
@@ -54,6 +57,7 @@ pub fn summary_text(path: &Path) -> Result<String, AppError> {
             n.output_hash.as_deref().map(|h| &h[..16]).unwrap_or("-")
         );
     }
+    s += &phase_times_text(&run.nodes);
     s += &format!("\n{} channels:\n", run.channels.len());
     for c in &run.channels {
         s += &format!("  {:<64} {:>8} messages\n", c.topic, c.messages);
@@ -62,6 +66,39 @@ pub fn summary_text(path: &Path) -> Result<String, AppError> {
         s += &format!("\nattachments: {}\n", run.attachments.join(", "));
     }
     Ok(s)
+}
+
+/// The phase-times section of the summary: one line per node and stage that
+/// reported them, its total and its non-zero phases, largest first, each with
+/// its share of the total (empty when no node reported any).
+fn phase_times_text(nodes: &[log::NodeRecord]) -> String {
+    let mut s = String::new();
+    for n in nodes {
+        for (stage, phases) in &n.phase_times_s {
+            let total: f64 = phases.values().sum();
+            let mut list: Vec<(&String, f64)> = phases
+                .iter()
+                .map(|(p, t)| (p, *t))
+                .filter(|(_, t)| *t > 0.0)
+                .collect();
+            list.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(b.0)));
+            let parts: Vec<String> = list
+                .iter()
+                .map(|(p, t)| format!("{p} {t:.3} s ({:.0} %)", 100.0 * t / total))
+                .collect();
+            s += &format!(
+                "  {:<48} {:<16} {:>9.3} s  {}\n",
+                n.id,
+                stage,
+                total,
+                parts.join(", ")
+            );
+        }
+    }
+    if s.is_empty() {
+        return s;
+    }
+    format!("\nwhere the time went (wall-clock s per solver phase; not deterministic, kept in the log only):\n{s}")
 }
 
 /// One node's artifact as JSON.
@@ -83,4 +120,58 @@ pub fn node(path: &Path, id: &str) -> Result<serde_json::Value, AppError> {
 /// One series as CSV.
 pub fn topic_csv(path: &Path, topic: &str) -> Result<String, AppError> {
     log::series_csv(path, topic).map_err(|e| bad(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(id: &str, phases: &[(&str, &str, f64)]) -> log::NodeRecord {
+        let mut sums = log::PhaseSeconds::new();
+        for (stage, phase, t) in phases {
+            crate::observe::add_phase_times(&mut sums, stage, &[(phase, *t)]);
+        }
+        log::NodeRecord {
+            id: id.into(),
+            stage: "dem.ucs".into(),
+            stage_version: "1".into(),
+            axes: Default::default(),
+            params: serde_json::json!({}),
+            inputs: vec![],
+            output_hash: None,
+            cache: log::CacheStatus::Miss,
+            seconds: 1.0,
+            compute_s: None,
+            error: None,
+            files: vec![],
+            phase_times_s: sums,
+        }
+    }
+
+    #[test]
+    fn phase_times_show_largest_first_with_shares_and_no_zero_phases() {
+        let text = phase_times_text(&[
+            record("pore", &[]),
+            record(
+                "ucs",
+                &[
+                    ("dem.ucs", "integrate", 1.0),
+                    ("dem.ucs", "pairs", 3.0),
+                    ("dem.ucs", "thermal", 0.0),
+                ],
+            ),
+        ]);
+        let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("  ")).collect();
+        assert_eq!(lines.len(), 1, "{text}");
+        let l = lines[0];
+        assert!(l.trim_start().starts_with("ucs "), "{l}");
+        assert!(l.contains("dem.ucs"), "{l}");
+        assert!(
+            l.ends_with("4.000 s  pairs 3.000 s (75 %), integrate 1.000 s (25 %)"),
+            "{l}"
+        );
+        assert!(!l.contains("thermal"), "{l}");
+        // No node with phase times: no section.
+        assert_eq!(phase_times_text(&[record("pore", &[])]), "");
+    }
 }

@@ -1,8 +1,10 @@
 //! The run observer that records each finished node into the MCAP log and
 //! shows progress on a terminal (nothing when stderr is piped). While a node
 //! computes, its stage reports through a [`NodeSink`]: progress lines go to
-//! the bar's message, scene messages into the log on `/scene/<node id>`, and
-//! output files under `<run dir>/vtk/<node>/` ([`node_folder_name`]).
+//! the bar's message, scene messages into the log on `/scene/<node id>`,
+//! output files under `<run dir>/vtk/<node>/` ([`node_folder_name`]), and
+//! solver phase times, summed per stage and phase into the node's record
+//! (`phase_times_s`; wall-clock, so never in an artifact or a cache key).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
@@ -11,7 +13,7 @@ use std::sync::Mutex;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::exec::{NodeResult, RunObserver, Status};
-use crate::log::{CacheStatus, FileRecord, InputRecord, NodeRecord, RunLogWriter};
+use crate::log::{CacheStatus, FileRecord, InputRecord, NodeRecord, PhaseSeconds, RunLogWriter};
 use crate::pipeline::{Instance, Plan, Wire};
 use crate::stage::NodeSink;
 
@@ -21,6 +23,8 @@ pub struct LogObserver<'a> {
     writer: Mutex<Option<RunLogWriter>>,
     attached: Mutex<BTreeSet<String>>,
     hashes: Mutex<BTreeMap<usize, String>>,
+    /// Phase times reported by running nodes, by node id, until each is logged.
+    phases: Mutex<BTreeMap<String, PhaseSeconds>>,
     bar: ProgressBar,
     files_dir: Option<PathBuf>,
     /// Problems met while logging (reported after the run).
@@ -49,6 +53,7 @@ impl<'a> LogObserver<'a> {
             writer: Mutex::new(writer),
             attached: Mutex::new(BTreeSet::new()),
             hashes: Mutex::new(BTreeMap::new()),
+            phases: Mutex::new(BTreeMap::new()),
             bar,
             files_dir: None,
             problems: Mutex::new(Vec::new()),
@@ -102,6 +107,12 @@ impl<'a> LogObserver<'a> {
                     hash: blake3::hash(&f.bytes).to_hex().to_string(),
                 })
                 .collect(),
+            phase_times_s: self
+                .phases
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .remove(&inst.id)
+                .unwrap_or_default(),
         }
     }
 }
@@ -175,6 +186,22 @@ impl NodeSink for Sink<'_, '_> {
     fn warning(&self, message: &str) {
         self.obs.problem(format!("node {}: {message}", self.node));
     }
+    fn phase_times(&self, stage: &str, phases: &[(&str, f64)]) {
+        let mut all = self.obs.phases.lock().unwrap_or_else(|e| e.into_inner());
+        add_phase_times(all.entry(self.node.clone()).or_default(), stage, phases);
+    }
+}
+
+/// Adds one report of a stage's phase times to a node's sums (per stage and
+/// phase). A value that is not a duration (negative, NaN, infinite) is left
+/// out, so the log only ever holds finite seconds >= 0.
+pub fn add_phase_times(sums: &mut PhaseSeconds, stage: &str, phases: &[(&str, f64)]) {
+    let of_stage = sums.entry(stage.to_string()).or_default();
+    for (phase, s) in phases {
+        if s.is_finite() && *s >= 0.0 {
+            *of_stage.entry(phase.to_string()).or_insert(0.0) += s;
+        }
+    }
 }
 
 impl RunObserver for LogObserver<'_> {
@@ -235,5 +262,24 @@ impl RunObserver for LogObserver<'_> {
                 .unwrap_or_else(|e| e.into_inner())
                 .extend(problems);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phase_times_sum_per_stage_and_phase_and_drop_non_durations() {
+        let mut sums = PhaseSeconds::new();
+        // Two calibration trials and one other stage.
+        add_phase_times(&mut sums, "dem.ucs", &[("pairs", 1.5), ("integrate", 0.25)]);
+        add_phase_times(&mut sums, "dem.ucs", &[("pairs", 0.5), ("walls", f64::NAN)]);
+        add_phase_times(&mut sums, "dem.pack", &[("pairs", 0.125), ("bonds", -1.0)]);
+        assert_eq!(sums["dem.ucs"]["pairs"], 2.0);
+        assert_eq!(sums["dem.ucs"]["integrate"], 0.25);
+        assert!(!sums["dem.ucs"].contains_key("walls"));
+        assert_eq!(sums["dem.pack"].len(), 1);
+        assert_eq!(sums["dem.pack"]["pairs"], 0.125);
     }
 }

@@ -122,6 +122,12 @@ pub trait NodeSink: Sync {
     fn scene(&self, _json: &[u8]) {}
     /// A problem met while writing outputs (the run lists it with its warnings).
     fn warning(&self, _message: &str) {}
+    /// Wall-clock seconds a finished solver stage spent in each named phase
+    /// (`stage` e.g. `dem.ucs`, `phases` e.g. `[("pairs", 12.5), ...]`). A
+    /// node may report a stage several times (calibration trials); the run
+    /// log sums them per stage and phase. Timings are not deterministic: they
+    /// go to the log's node record only, never into an artifact or a key.
+    fn phase_times(&self, _stage: &str, _phases: &[(&str, f64)]) {}
 }
 
 impl NodeSink for () {}

@@ -9,7 +9,7 @@
 //! | metadata | [`RUN_METADATA`] (`frostrock.run`) | run id, pipeline name, path and text, tool version, resolved matrix (JSON), planned node ids (JSON), start time |
 //! | attachment | [`PIPELINE_ATTACHMENT`] | the bytes of the pipeline file |
 //! | attachment | path as written in the pipeline | each input file a node read (replay needs them) |
-//! | channel | [`NODES_TOPIC`] (`/nodes`) | one [`NodeRecord`] JSON message per finished node |
+//! | channel | [`NODES_TOPIC`] (`/nodes`) | one [`NodeRecord`] JSON message per finished node (with its solver phase times, `phase_times_s`, when its stage reported them) |
 //! | channel | `/artifact/<node id>` | the node's output artifact JSON (one message) |
 //! | channel | `/series/<node id>/<series name>` | one JSON message `{column: value, ...}` per row |
 //! | channel | `/scene/<node id>` | `foxglove.SceneUpdate` JSON messages (particle snapshots of DEM stages, see `scene.rs`) |
@@ -60,7 +60,8 @@ pub use error::LogError;
 pub use foxglove::foxglove_schema;
 pub use read::{attachment, node_artifact, read_run, series_csv};
 pub use records::{
-    CacheStatus, ChannelInfo, FileRecord, InputRecord, NodeRecord, RunLog, RunMeta, Series,
+    CacheStatus, ChannelInfo, FileRecord, InputRecord, NodeRecord, PhaseSeconds, RunLog, RunMeta,
+    Series,
 };
 pub use recover::{recover, RecoverReport};
 pub use write::RunLogWriter;

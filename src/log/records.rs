@@ -1,7 +1,14 @@
 //! The data a run log holds: run description, node records, series, and
 //! what a reader returns.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
+
+/// Wall-clock seconds per solver phase of each stage a node ran: stage
+/// (`dem.ucs`) -> phase (`pairs`) -> seconds, summed over every run of that
+/// stage in the node (a calibration's trials).
+pub type PhaseSeconds = BTreeMap<String, BTreeMap<String, f64>>;
 
 /// Description of a run, stored in the [`super::RUN_METADATA`] metadata record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -96,6 +103,13 @@ pub struct NodeRecord {
     /// Files the node read.
     #[serde(default)]
     pub files: Vec<FileRecord>,
+    /// Where the node's compute time went, per solver stage and phase, in s
+    /// (finite, >= 0; DEM stages report them). Wall-clock, so not
+    /// deterministic: it is kept here only, never in an artifact or a cache
+    /// key. Empty (left out of the JSON) on a cache hit, for stages that
+    /// report none, and in logs from before phase timing.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub phase_times_s: PhaseSeconds,
 }
 
 /// A table of numbers a stage records, e.g. a stress-strain curve.
@@ -190,5 +204,26 @@ impl RunLog {
     /// The channel of `topic`, if the log has one.
     pub fn channel(&self, topic: &str) -> Option<&ChannelInfo> {
         self.channels.iter().find(|c| c.topic == topic)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phase_times_are_optional_in_the_json() {
+        let mut rec = super::super::testutil::node("n", None);
+        let v = serde_json::to_value(&rec).unwrap();
+        assert_eq!(v["phase_times_s"]["dem.ucs"]["pairs"], 0.75);
+        // A record from before phase timing reads, with none.
+        let mut old = v.clone();
+        old.as_object_mut().unwrap().remove("phase_times_s");
+        let back: NodeRecord = serde_json::from_value(old).unwrap();
+        assert!(back.phase_times_s.is_empty());
+        // None is written as no field at all.
+        rec.phase_times_s.clear();
+        let v = serde_json::to_value(&rec).unwrap();
+        assert!(v.get("phase_times_s").is_none(), "{v}");
     }
 }

@@ -11,8 +11,8 @@ pub const NODE_SCHEMA_NAME: &str = "frostrock.NodeRecord";
 
 /// JSON Schema of a [`super::NodeRecord`] message, in the subset Foxglove
 /// reads (see `foxglove.rs`): nullable fields (`output_hash`, `error`) are
-/// declared by their value type and not required; `axes` and `params` are
-/// free-form objects.
+/// declared by their value type and not required; `axes`, `params` and
+/// `phase_times_s` (stage -> phase -> seconds) are free-form objects.
 pub fn node_schema() -> Value {
     let string = json!({ "type": "string" });
     let free = json!({ "type": "object", "properties": {} });
@@ -40,7 +40,8 @@ pub fn node_schema() -> Value {
             "seconds": { "type": "number", "minimum": 0 },
             "compute_s": { "type": "number", "minimum": 0 },
             "error": string,
-            "files": { "type": "array", "items": record(&["path", "hash"]) }
+            "files": { "type": "array", "items": record(&["path", "hash"]) },
+            "phase_times_s": free
         }
     })
 }

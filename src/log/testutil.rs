@@ -72,6 +72,11 @@ pub fn node(id: &str, error: Option<&str>) -> NodeRecord {
             path: "data/t1.csv".into(),
             hash: "ef".repeat(32),
         }],
+        phase_times_s: [(
+            "dem.ucs".to_string(),
+            [("pairs".to_string(), 0.75), ("integrate".to_string(), 0.25)].into(),
+        )]
+        .into(),
     }
 }
 

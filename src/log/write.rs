@@ -230,6 +230,15 @@ impl RunLogWriter {
         if !(node.seconds.is_finite() && node.seconds >= 0.0) {
             return Err(bad("seconds must be finite and >= 0"));
         }
+        let phase_ok = |s: &f64| s.is_finite() && *s >= 0.0;
+        if !node
+            .phase_times_s
+            .values()
+            .flat_map(|p| p.values())
+            .all(phase_ok)
+        {
+            return Err(bad("phase times must be finite and >= 0"));
+        }
         self.ids.check_planned(&node.id)?;
         for (j, s) in series.iter().enumerate() {
             s.validate(&node.id)?;
@@ -515,6 +524,12 @@ mod log_tests {
         short.rows[2].pop();
         let mut bad_seconds = n.clone();
         bad_seconds.seconds = f64::INFINITY;
+        let mut bad_phase = n.clone();
+        bad_phase
+            .phase_times_s
+            .entry("dem.ucs".into())
+            .or_default()
+            .insert("walls".into(), f64::NAN);
         let e = |r: Result<(), LogError>| r.unwrap_err().to_string();
         assert!(e(w.node_finished(&n, None, None, &[nan])).contains("NaN"));
         assert!(e(w.node_finished(&n, None, None, &[short])).contains("row 2"));
@@ -524,6 +539,7 @@ mod log_tests {
         );
         assert!(e(w.node_finished(&n, Some(b"[1,2]"), None, &[])).contains("JSON object"));
         assert!(e(w.node_finished(&bad_seconds, None, None, &[])).contains("seconds"));
+        assert!(e(w.node_finished(&bad_phase, None, None, &[])).contains("phase times"));
         assert!(e(w.node_finished(&node("unplanned", None), None, None, &[])).contains("planned"));
         w.node_finished(&n, Some(b"{}"), None, &[]).unwrap();
         assert!(e(w.node_finished(&n, None, None, &[])).contains("already"));

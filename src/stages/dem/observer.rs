@@ -15,6 +15,9 @@
 //! `particles.pvd`, `bonds.pvd`, `cracks.pvd` listing them against simulated
 //! time (rewritten after each snapshot, so a run stopped early leaves a
 //! valid series).
+//!
+//! Phase times (wall-clock seconds per solver phase, [`phase_list`]) go to
+//! the sink as they come, for the run log's node record.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -205,9 +208,24 @@ impl DemObserver for RunnerObserver<'_> {
         });
     }
 
-    fn phase_times(&mut self, _stage: &str, _times: &PhaseTimes) {
+    fn phase_times(&mut self, stage: &str, times: &PhaseTimes) {
         if let Some(h) = self.held.take() {
             self.emit(h, true);
         }
+        self.sink.phase_times(stage, &phase_list(times));
     }
+}
+
+/// The solver's phase times as named seconds, in the solver's loop order.
+/// `pairs` is the fused pair pass (contacts and the bond law,
+/// [`PhaseTimes::contacts_s`]); `bonds` the crack bookkeeping.
+pub fn phase_list(t: &PhaseTimes) -> [(&'static str, f64); 6] {
+    [
+        ("neighbours", t.neighbours_s),
+        ("pairs", t.contacts_s),
+        ("bonds", t.bonds_s),
+        ("walls", t.walls_s),
+        ("thermal", t.thermal_s),
+        ("integrate", t.integrate_s),
+    ]
 }
