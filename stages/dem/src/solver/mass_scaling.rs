@@ -88,7 +88,7 @@ pub fn selective_factors(own_dt_s: &[f64], mass_kg: &[f64], gain: f64) -> (Vec<f
 pub fn note(m: &MassScaling) -> Option<String> {
     (m.scaled_particles > 0).then(|| {
         format!(
-            "selective mass scaling (time step ×{:.2}): the inertial mass of {} particles raised by up to ×{:.2}, +{:.2} % of the specimen's mass; quasi-static results do not depend on inertia",
+            "selective mass scaling (target time step ×{:.2} the unscaled one at the start; new contacts lower it during the run): the inertial mass of {} particles raised by up to ×{:.2}, +{:.2} % of the specimen's mass; quasi-static results do not depend on inertia",
             m.gain,
             m.scaled_particles,
             m.largest_factor,

@@ -215,7 +215,10 @@ impl ThermalNetwork {
 /// ΔF̄_n = −k̄_n·Ā·(ΔR_i + ΔR_j), which is the brief's ΔF_n = −k_n·A·α_b·L0·ΔT
 /// with L0 = R_i + R_j and α_b the radius-weighted α of the two particles.
 /// The energy change is booked into the solver's energy budget.
+/// Its wall time (with the two energy evaluations around it) counts as
+/// `thermal_s` of the solver's phase times.
 pub fn grow(s: &mut Solver, delta_r_m: &[f64]) {
+    let t0 = std::time::Instant::now();
     s.external_change(|s| {
         for (r, d) in s.particles.radius_m.iter_mut().zip(delta_r_m) {
             *r += d;
@@ -227,4 +230,5 @@ pub fn grow(s: &mut Solver, delta_r_m: &[f64]) {
             }
         }
     });
+    s.times.thermal_s += t0.elapsed().as_secs_f64();
 }

@@ -433,10 +433,20 @@ pub const BRIEF_MAIN_CRACK_DEG: f64 = 45.0;
 /// θ reads as an effective internal friction angle φ = 90° − 2θ, and the
 /// brief's 45° as φ = 0.
 pub fn crack_note(angle_deg: f64, quality: f64) -> String {
-    let phi = 90.0 - 2.0 * angle_deg;
-    let mut n = format!(
-        "main crack at {angle_deg:.1}° to the axis (quality {quality:.2}); Mohr–Coulomb (plane at 45° − φ/2 to σ1) reads it as an effective friction angle φ ≈ {phi:.0}°"
-    );
+    let mut n = format!("main crack at {angle_deg:.1}° to the axis (quality {quality:.2})");
+    if quality < CLEAR_PLANE_QUALITY {
+        n += &format!(
+            "; no single plane stands out (quality below {CLEAR_PLANE_QUALITY}: the cracks spread through the specimen), so the angle is weakly defined"
+        );
+    }
+    if angle_deg <= 45.0 {
+        let phi = 90.0 - 2.0 * angle_deg;
+        n += &format!(
+            "; Mohr–Coulomb (plane at 45° − φ/2 to σ1) reads it as an effective friction angle φ ≈ {phi:.0}°"
+        );
+    } else {
+        n += "; steeper than 45° to σ1 it is no Coulomb shear plane (that would need a negative friction angle): an end or splitting fracture";
+    }
     if (angle_deg - BRIEF_MAIN_CRACK_DEG).abs() > 5.0 {
         n += &format!(
             "; the study reports ~{BRIEF_MAIN_CRACK_DEG:.0}°, which needs φ = 0 (a frictionless shear plane): the model's angle is the physics of its friction, not fitted to the figure"
@@ -444,6 +454,11 @@ pub fn crack_note(angle_deg: f64, quality: f64) -> String {
     }
     n
 }
+
+/// Below this quality ([`UcsResult::crack_planarity`]) no crack plane stands
+/// out of the background: pure noise gives below 0.05 and one plane among
+/// three times as many uniform cracks 0.25 (`tests/crack_plane.rs`).
+pub const CLEAR_PLANE_QUALITY: f64 = 0.1;
 
 #[cfg(test)]
 mod crack_note_tests {
@@ -456,5 +471,13 @@ mod crack_note_tests {
         assert!(n.contains("study reports ~45°"), "{n}");
         let n = crack_note(44.0, 0.3);
         assert!(n.contains("φ ≈ 2°") && !n.contains("study reports"), "{n}");
+        assert!(!n.contains("weakly defined"), "{n}");
+        let n = crack_note(70.0, 0.29);
+        assert!(
+            !n.contains("φ ≈") && n.contains("no Coulomb shear plane"),
+            "{n}"
+        );
+        let n = crack_note(37.8, 0.05);
+        assert!(n.contains("weakly defined") && n.contains("φ ≈ 14°"), "{n}");
     }
 }
