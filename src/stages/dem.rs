@@ -48,10 +48,11 @@ const SPECIMEN_TYPES: &[&str] = &["Specimen", "FrozenSpecimen"];
 /// `dem.ucs`'s main-crack detector (the densest-slab search). 4: `dem.pack`
 /// numbers its particles in Z-order (same physics, another particle order,
 /// so results moved in the last bits; the pipeline's solver runs ~2× faster
-/// at 65,000 particles). Old cache entries must not be served after any.
+/// at 65,000 particles). 5: `UcsResult.relaxation_steps` (a v4 entry would
+/// read it as 0). Old cache entries must not be served after any.
 macro_rules! dem_solver_version {
     () => {
-        "4"
+        "5"
     };
 }
 pub(crate) use dem_solver_version;

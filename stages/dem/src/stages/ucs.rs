@@ -33,6 +33,9 @@ pub const DEFAULT_MAX_STRAIN: f64 = 0.03;
 pub const DEFAULT_POST_PEAK_FRACTION: f64 = 0.7;
 /// Default quasi-static tolerance on the platen stress mismatch.
 pub const DEFAULT_QUASI_STATIC_TOLERANCE: f64 = 0.05;
+/// Largest relaxation against the platens before the loading, steps (it ends
+/// earlier at an unbalanced-force ratio of 1e-3).
+pub const RELAX_STEPS: u64 = 5000;
 /// Default number of curve samples over the run.
 pub const DEFAULT_SAMPLES: u64 = 400;
 
@@ -178,6 +181,10 @@ pub struct UcsResult {
     pub strain_rate_per_s: f64,
     /// Mechanical steps of the loading.
     pub steps: u64,
+    /// Steps of the relaxation against the platens before the loading
+    /// (at most [`RELAX_STEPS`]; not in `steps`).
+    #[serde(default)]
+    pub relaxation_steps: u64,
     /// Time step, s.
     pub time_step_s: f64,
     /// Cracks (broken bonds) in order.
@@ -260,7 +267,7 @@ pub fn ucs(
     )?;
     let mut notes = Vec::new();
     // Let the locked-in packing stress settle against the platens first.
-    relax(&mut s, 1e-3, 5000)?;
+    let relaxation_steps = relax(&mut s, 1e-3, RELAX_STEPS)?;
     let h0 = platen_gap(&s);
     let r0 = spec.cylinder.radius_m;
     let area = std::f64::consts::PI * r0 * r0;
@@ -418,6 +425,7 @@ pub fn ucs(
         mass_scaling: s.mass_scaling,
         strain_rate_per_s: params.strain_rate_per_s,
         steps: s.step - start,
+        relaxation_steps,
         time_step_s: s.dt_s,
         cracks: s.cracks.clone(),
         curve: c,
