@@ -136,3 +136,26 @@ fn dem_nodes_log_their_phase_times_and_inspect_shows_them() {
     assert!(!text.contains("where the time went"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `shpb.impact` with the DEM specimen in the bar logs the solver's phase
+/// times under `dem.impact` (tests/data/dem-impact.toml, ~400 particles).
+#[test]
+fn a_dem_specimen_in_the_bar_logs_its_phase_times() {
+    let dir = scratch("phase-times-impact");
+    let pipeline = root().join("tests/data/dem-impact.toml");
+    let cache = dir.join("cache");
+    let args = [
+        "run",
+        pipeline.to_str().unwrap(),
+        "--json",
+        "--cache",
+        cache.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    let first = run_json(&dir, &args, 0);
+    let log = first["log"].as_str().unwrap().to_string();
+    let summary = run_json(&dir, &["inspect", &log, "--json"], 0);
+    checked_phases(node(&summary, "impact"), "dem.impact");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,7 +1,7 @@
 //! Adapters of the specimen-scale stages: `dem.pack`, `dem.freeze`,
 //! `dem.ucs` and `dem.calibrate` (whose trials are cached `dem.ucs` runs).
 
-mod observer;
+pub(crate) mod observer;
 mod outputs;
 mod scene;
 

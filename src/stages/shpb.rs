@@ -374,7 +374,7 @@ impl TypedStage for Impact {
     fn validate(p: &sim::ImpactParams) -> Result<(), (String, String)> {
         p.validate().map_err(|e| (e.field, e.message))
     }
-    fn run(p: &sim::ImpactParams, inputs: &Inputs, _: &Ctx) -> Result<ImpactReport, StageError> {
+    fn run(p: &sim::ImpactParams, inputs: &Inputs, ctx: &Ctx) -> Result<ImpactReport, StageError> {
         let mut p = p.clone();
         if let Some(u) = inputs.optional::<frostrock_dem::UcsResult>("static_test")? {
             let e = u
@@ -409,7 +409,7 @@ impl TypedStage for Impact {
             }
             return sim::impact(&p).map_err(map);
         }
-        dem_impact(p, inputs).map_err(|e| match e {
+        dem_impact(p, inputs, ctx.sink).map_err(|e| match e {
             DemRunError::Stage(e) => e,
             DemRunError::Impact(e) => map(e),
         })
@@ -492,7 +492,12 @@ enum DemRunError {
 
 /// `shpb.impact` with the DEM specimen of the `dem_specimen` input (and the
 /// material of `dem_material` when connected) coupled to the bars.
-fn dem_impact(mut p: sim::ImpactParams, inputs: &Inputs) -> Result<ImpactReport, DemRunError> {
+/// The DEM solver's phase times go to `sink` (the run log), never into the report.
+fn dem_impact(
+    mut p: sim::ImpactParams,
+    inputs: &Inputs,
+    sink: &dyn crate::stage::NodeSink,
+) -> Result<ImpactReport, DemRunError> {
     use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
     let bad = |m: String| DemRunError::Stage(StageError::BadInput(m));
     if inputs.type_of("dem_specimen").is_none() {
@@ -542,12 +547,19 @@ fn dem_impact(mut p: sim::ImpactParams, inputs: &Inputs) -> Result<ImpactReport,
         relax_steps: d.relax_steps,
     };
     bp.validate("dem").map_err(|e| bad(e.to_string()))?;
+    let times = Arc::new(std::sync::Mutex::new(
+        frostrock_dem::solver::PhaseTimes::default(),
+    ));
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
         BarCoupledSpecimen::new(&spec, &material, c.z1, c.z2, c.dt_s, &bp)
-            .map(|s| Box::new(dem_in_bar::DemInBar::new(s)) as Box<dyn sim::Specimen>)
+            .map(|s| {
+                Box::new(dem_in_bar::DemInBar::new(s, times.clone())) as Box<dyn sim::Specimen>
+            })
             .map_err(|e| e.to_string())
     };
     let mut r = sim::impact_with(&p, &mut make).map_err(DemRunError::Impact)?;
+    let t = *times.lock().unwrap_or_else(|e| e.into_inner());
+    sink.phase_times("dem.impact", &super::dem::observer::phase_list(&t));
     r.notes.push(format!(
         "the specimen table's length, diameter and density were replaced by the DEM specimen's ({:.2} mm, Φ{:.2} mm, {:.0} kg/m³); its modulus {} GPa only sets the record length",
         p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa

@@ -2,7 +2,10 @@
 //! behind the bar crate's [`Specimen`] trait (neither crate knows the other),
 //! and its outcome turned into the bar crate's plain [`SpecimenOutcome`].
 
+use std::sync::{Arc, Mutex};
+
 use frostrock_dem::impact::{BarCoupledSpecimen, DemImpactOutcome};
+use frostrock_dem::solver::PhaseTimes;
 use frostrock_shpb::sim::specimen::{Faces, Specimen};
 use frostrock_shpb::sim::{
     EnergySplit, FractalSummary, FragmentRow, FragmentSummary, SpecimenOutcome,
@@ -15,15 +18,18 @@ pub struct DemInBar {
     inner: Option<BarCoupledSpecimen>,
     error: Option<String>,
     damage: f64,
+    times: Arc<Mutex<PhaseTimes>>,
 }
 
 impl DemInBar {
-    /// Wrap a coupled specimen.
-    pub fn new(inner: BarCoupledSpecimen) -> Self {
+    /// Wrap a coupled specimen; its solver's phase times are copied into
+    /// `times` when the outcome is taken (wall-clock, for the run log only).
+    pub fn new(inner: BarCoupledSpecimen, times: Arc<Mutex<PhaseTimes>>) -> Self {
         DemInBar {
             inner: Some(inner),
             error: None,
             damage: 0.0,
+            times,
         }
     }
 }
@@ -60,7 +66,10 @@ impl Specimen for DemInBar {
         self.error.clone()
     }
     fn outcome(&mut self) -> Option<SpecimenOutcome> {
-        self.inner.take().map(|s| outcome(s.finish()))
+        self.inner.take().map(|s| {
+            *self.times.lock().unwrap_or_else(|e| e.into_inner()) = s.solver().times;
+            outcome(s.finish())
+        })
     }
 }
 

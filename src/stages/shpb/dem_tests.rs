@@ -60,7 +60,7 @@ fn params(spec: &Specimen, modulus_pa: f64, model: SpecimenModel) -> ImpactParam
 fn run_dem(p: &ImpactParams, spec: &Specimen, m: &MaterialParams) -> ImpactReport {
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
         BarCoupledSpecimen::new(spec, m, c.z1, c.z2, c.dt_s, &BarCouplingParams::default())
-            .map(|s| Box::new(DemInBar::new(s)) as Box<dyn sim::Specimen>)
+            .map(|s| Box::new(DemInBar::new(s, Default::default())) as Box<dyn sim::Specimen>)
             .map_err(|e| e.to_string())
     };
     sim::impact_with(p, &mut make).unwrap()
