@@ -102,3 +102,30 @@ fn plan_predicts_hits_and_misses() {
     assert_eq!(status("impact[gas_pressure_mpa=0.25"), "hit");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every shipped pipeline file (pipelines/*.toml, pipelines/studies/*.toml)
+/// is runnable as it is: it parses, its params validate and its DAG expands
+/// (`plan` checks all of that and runs nothing).
+#[test]
+fn every_shipped_pipeline_plans() {
+    let dir = scratch("plan-all");
+    let p = copy_pipelines(&dir);
+    let mut files = Vec::new();
+    for sub in [p.clone(), p.join("studies")] {
+        for e in std::fs::read_dir(&sub).unwrap() {
+            let path = e.unwrap().path();
+            if path.extension().is_some_and(|x| x == "toml") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    assert!(files.len() >= 10, "shipped pipelines: {files:?}");
+    assert!(files.iter().any(|f| f.ends_with("studies/dem-65k.toml")));
+    for f in &files {
+        let plan = run_json(&dir, &["plan", f.to_str().unwrap(), "--json"], 0);
+        let n = plan["nodes"].as_array().map_or(0, |a| a.len());
+        assert!(n > 0, "{}: no nodes", f.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
