@@ -28,7 +28,8 @@ pub struct MassScaling {
     pub gain: f64,
     /// Particles whose inertial mass was raised.
     pub scaled_particles: u64,
-    /// Added inertial mass over the total physical mass.
+    /// Added inertial mass over the total inertial mass before the scaling
+    /// (the physical mass unless density scaling is on too).
     pub added_mass_fraction: f64,
     /// Largest mass factor applied.
     pub largest_factor: f64,
@@ -52,8 +53,9 @@ impl Default for MassScaling {
 
 /// Mass factors (≥ 1, one a particle) that lift every particle's own
 /// critical step `own_dt_s` to at least `gain` × the smallest of them, with
-/// what they add to the total of `mass_kg`. Particles with an infinite step
-/// (no stiffness) are left alone; `gain` ≤ 1 or no finite step scales nothing.
+/// what they add to the total of `mass_kg` (the inertial masses before).
+/// Particles with an infinite step (no stiffness) are left alone; `gain` ≤ 1
+/// or no finite step scales nothing.
 pub fn selective_factors(own_dt_s: &[f64], mass_kg: &[f64], gain: f64) -> (Vec<f64>, MassScaling) {
     let mut f = vec![1.0; own_dt_s.len()];
     let mut rep = MassScaling {

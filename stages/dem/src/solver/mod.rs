@@ -283,17 +283,17 @@ impl Solver {
         s.rebuild()?;
         if s.config.mass_scaling_gain > 1.0 {
             let own = stability::per_particle_critical_dt(&s);
-            let (f, rep) = mass_scaling::selective_factors(
-                &own,
-                &s.particles.mass_kg,
-                s.config.mass_scaling_gain,
-            );
+            let inertial: Vec<f64> = (s.particles.mass_kg.iter().zip(&s.mass_factor))
+                .map(|(m, f)| m * f)
+                .collect();
+            let (f, rep) =
+                mass_scaling::selective_factors(&own, &inertial, s.config.mass_scaling_gain);
             for (m, k) in s.mass_factor.iter_mut().zip(f) {
                 *m *= k;
             }
             s.mass_scaling = rep;
-            s.stale = true;
-            s.rebuild()?;
+            // Only the masses changed: the pairs and walls stay, the step follows.
+            s.set_time_step()?;
         }
         s.energy_budget_j = s.energy().total_j();
         s.dissipation.initial_j = s.energy_budget_j;
@@ -331,6 +331,14 @@ impl Solver {
         }
         self.wall_ref = self.walls.iter().map(wall_point).collect();
         self.ext_force.iter_mut().for_each(|f| *f = Vec3::ZERO);
+        self.set_time_step()?;
+        self.stale = false;
+        Ok(())
+    }
+
+    /// The critical time step of the current state and the step taken from
+    /// it (the fixed one, checked against it, or `time_step_safety` of it).
+    fn set_time_step(&mut self) -> Result<(), DemError> {
         self.critical_dt_s = stability::critical_time_step(self);
         match self.config.fixed_time_step_s {
             Some(dt) => {
@@ -349,7 +357,6 @@ impl Solver {
             }
             None => self.dt_s = self.config.time_step_safety * self.critical_dt_s,
         }
-        self.stale = false;
         Ok(())
     }
 
