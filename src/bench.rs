@@ -191,9 +191,9 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                 let p = &report.phase_times;
                 let total = p.total_s().max(1e-12);
                 println!(
-                    "DEM: {} particles, {} bonds, {} steps on {} threads: {:.3} s wall, particle_steps_per_s = {:.3e}\n  phases: neighbours {:.0} %, contacts {:.0} %, bonds {:.0} %, walls {:.0} %, thermal {:.0} %, integrate {:.0} %",
+                    "DEM: {} particles, {} bonds, {} steps on {} threads: {:.3} s wall, particle_steps_per_s = {:.3e}\n  phases: neighbours {:.0} %, contacts {:.0} %, bonds {:.0} %, walls {:.0} %, thermal {:.0} %, integrate {:.0} %; pair kernel {}",
                     report.particles, report.bonds, report.steps, report.threads, report.wall_s, report.particle_steps_per_s,
-                    100.0 * p.neighbours_s / total, 100.0 * p.contacts_s / total, 100.0 * p.bonds_s / total, 100.0 * p.walls_s / total, 100.0 * p.thermal_s / total, 100.0 * p.integrate_s / total
+                    100.0 * p.neighbours_s / total, 100.0 * p.contacts_s / total, 100.0 * p.bonds_s / total, 100.0 * p.walls_s / total, 100.0 * p.thermal_s / total, 100.0 * p.integrate_s / total, report.pair_kernel
                 );
             }
             Ok(())

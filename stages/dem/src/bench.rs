@@ -97,6 +97,9 @@ pub struct BenchReport {
     pub setup_s: f64,
     /// Time step, s.
     pub time_step_s: f64,
+    /// The pair kernel that ran: `packet-avx2` or `scalar` (same bits; the
+    /// environment variable `FROSTROCK_DEM_SCALAR` forces the scalar one).
+    pub pair_kernel: String,
 }
 
 /// Parse a packing of whitespace-separated `x y z r` rows in metres (`#` starts
@@ -289,6 +292,7 @@ pub fn bench(
         cpu_s,
         setup_s,
         time_step_s: s.dt_s,
+        pair_kernel: crate::solver::pairs::pair_kernel().name().to_string(),
     })
 }
 

@@ -353,10 +353,23 @@ pub(crate) fn bond_part(
         return BondPart::Carries(n * -fn_new + fs_new, n * mt_new + mb_new);
     };
     rec.status = status;
-    BondPart::Broke(
-        0.5 * (fn_old * fn_new / g.kn_area
-            + fs_old.dot(fs_new) / g.ks_area
-            + mt_old * mt_new / g.ks_polar
-            + mb_old.dot(mb_new) / g.kn_inertia),
-    )
+    BondPart::Broke(break_energy(
+        g,
+        [fn_old, mt_old, fn_new, mt_new],
+        [fs_old, mb_old, fs_new, mb_new],
+    ))
+}
+
+/// Strain energy of a bond at breaking, J: the bilinear mean of the spring
+/// state before and after the increment, with scalars `[F̄_n⁻, M̄_t⁻, F̄_n⁺,
+/// M̄_t⁺]` and vectors `[F̄_s⁻, M̄_b⁻, F̄_s⁺, M̄_b⁺]` (shared by the scalar and
+/// the packet kernel, so both give the same bits).
+#[inline(always)]
+pub(crate) fn break_energy(g: &BondGeometry, s: [f64; 4], v: [Vec3; 4]) -> f64 {
+    let [fn_old, mt_old, fn_new, mt_new] = s;
+    let [fs_old, mb_old, fs_new, mb_new] = v;
+    0.5 * (fn_old * fn_new / g.kn_area
+        + fs_old.dot(fs_new) / g.ks_area
+        + mt_old * mt_new / g.ks_polar
+        + mb_old.dot(mb_new) / g.kn_inertia)
 }

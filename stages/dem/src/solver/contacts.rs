@@ -156,8 +156,7 @@ pub(crate) fn contact_part(
         let m = m2.sqrt();
         let fc = if m > 0.0 { fs * (cap / m) } else { Vec3::ZERO };
         if ks > 0.0 {
-            // D = (F_rot + F_cap)·(F_trial − F_cap)/(2·k_s) (mean force × slip).
-            *loss += (f_rot + fc).dot(fs - fc) / (2.0 * ks);
+            *loss += slide_loss(f_rot, fc, fs, ks);
         }
         fs = fc;
     }
@@ -166,12 +165,26 @@ pub(crate) fn contact_part(
     g.n * fn_ + fs
 }
 
+/// Friction loss of a slip from the rotated force `f_rot` through the trial
+/// force `trial` to the capped force `cap`, J: D = (F_rot + F_cap)·(F_trial −
+/// F_cap)/(2·k_s) (mean force × slip; shared by the scalar and the packet kernel).
+#[inline(always)]
+pub(crate) fn slide_loss(f_rot: Vec3, cap: Vec3, trial: Vec3, ks: f64) -> f64 {
+    (f_rot + cap).dot(trial - cap) / (2.0 * ks)
+}
+
+/// Energy of a dropped shear spring holding `shear` at stiffness `ks`, J.
+#[inline(always)]
+pub(crate) fn open_loss(shear: Vec3, ks: f64) -> f64 {
+    0.5 * shear.norm2() / ks
+}
+
 /// A contact that is not touching: drop its shear spring (its energy is
 /// booked as friction into `loss`) and zero its normal force.
 #[inline(always)]
 pub(crate) fn contact_open(coef: &[f64; 3], shear: &mut Vec3, fnorm: &mut f64, loss: &mut f64) {
     if *shear != Vec3::ZERO && coef[1] > 0.0 {
-        *loss += 0.5 * shear.norm2() / coef[1];
+        *loss += open_loss(*shear, coef[1]);
     }
     *shear = Vec3::ZERO;
     *fnorm = 0.0;

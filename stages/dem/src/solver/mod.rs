@@ -13,9 +13,13 @@ pub mod bonds;
 pub mod contacts;
 pub mod dissipation;
 pub mod integrate;
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 pub mod mass_scaling;
 pub mod measure;
 pub mod neighbours;
+#[cfg(target_arch = "x86_64")]
+mod pair_packet;
 pub mod pairs;
 pub mod par;
 pub mod stability;

@@ -252,36 +252,83 @@ pub fn compute(p: &ParticleSet, inp: &PairInput, st: PairState) -> PairStep {
 }
 
 /// One chunk's mutable state.
-struct Chunk<'a> {
-    c: usize,
-    out: &'a mut [SideOut],
-    shear: &'a mut [Vec3],
-    normal: &'a mut [f64],
-    recs: &'a mut [BondRecord],
-    first: &'a mut [[Vec3; 2]],
+pub(super) struct Chunk<'a> {
+    /// Chunk index.
+    pub c: usize,
+    /// Second-side outputs of the chunk's pairs.
+    pub out: &'a mut [SideOut],
+    /// Shear histories of the chunk's pairs.
+    pub shear: &'a mut [Vec3],
+    /// Normal forces of the chunk's pairs.
+    pub normal: &'a mut [f64],
+    /// Bond records of the chunk.
+    pub recs: &'a mut [BondRecord],
+    /// First-side sums of the chunk's first particles.
+    pub first: &'a mut [[Vec3; 2]],
 }
 
-/// Run one chunk, with AVX2 code generation where the CPU has it.
+/// Run one chunk: the packet kernel ([`super::pair_packet`], four pairs a
+/// time in 256-bit lanes) where the CPU has AVX2, else the scalar loop.
 ///
-/// NOTE: AVX2 only changes the instruction encoding (three-operand VEX
-/// forms, wider moves): Rust never contracts a·b + c into an FMA and every
-/// operation stays IEEE-rounded, so both paths give the same bits.
+/// NOTE: both give the same bits: Rust never contracts a·b + c into an FMA,
+/// every operation stays IEEE-rounded, and the packet kernel does the scalar
+/// operations lane by lane in the scalar order (test below).
 fn run_chunk(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
+        if pair_kernel() == PairKernel::PacketAvx2 {
+            // SAFETY: the CPU supports AVX2 (checked by `pair_kernel`).
             return unsafe { run_chunk_avx2(p, inp, ch) };
         }
     }
     chunk_body(p, inp, ch)
 }
 
-/// [`chunk_body`] compiled for AVX2.
+/// Environment variable that forces the scalar pair kernel when set (for
+/// side-by-side timing; both kernels give the same bits).
+pub const SCALAR_KERNEL_ENV: &str = "FROSTROCK_DEM_SCALAR";
+
+/// Which code runs the pair pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PairKernel {
+    /// Four pairs at a time in 256-bit lanes ([`super::pair_packet`]).
+    PacketAvx2,
+    /// One pair at a time.
+    Scalar,
+}
+
+impl PairKernel {
+    /// Name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            PairKernel::PacketAvx2 => "packet-avx2",
+            PairKernel::Scalar => "scalar",
+        }
+    }
+}
+
+/// The pair kernel of this process: the packet kernel where the CPU has AVX2
+/// and [`SCALAR_KERNEL_ENV`] is not set (decided once).
+pub fn pair_kernel() -> PairKernel {
+    static KERNEL: std::sync::OnceLock<PairKernel> = std::sync::OnceLock::new();
+    *KERNEL.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::env::var_os(SCALAR_KERNEL_ENV).is_none()
+            {
+                return PairKernel::PacketAvx2;
+            }
+        }
+        PairKernel::Scalar
+    })
+}
+
+/// The packet kernel compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn run_chunk_avx2(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
-    chunk_body(p, inp, ch)
+    super::pair_packet::packet_body(p, inp, ch)
 }
 
 /// All pairs of the chunk's first particles, in pair order.
@@ -416,9 +463,17 @@ mod tests {
     use crate::particles::Phase;
     use crate::solver::{Solver, SolverConfig};
 
+    /// What one pass over all chunks wrote, as bits, with the number of
+    /// bonds that broke and the friction loss.
+    struct PassBits {
+        bits: Vec<u64>,
+        broken: usize,
+        friction_j: f64,
+    }
+
     /// Run every chunk of the solver's current state through `f`, on copies
     /// of the mutable state; return the bits of everything written.
-    fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) -> Vec<u64> {
+    fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) -> PassBits {
         let c = &s.contacts;
         let (mut out, mut shear, mut normal) =
             (c.out.clone(), c.shear_n.clone(), c.normal_n.clone());
@@ -444,6 +499,7 @@ mod tests {
         let rs = split_at_bounds(&mut recs, &l.chunk_bond);
         let fs = split_at_bounds(&mut first, &l.chunk_particle);
         let mut bits = Vec::new();
+        let (mut broken, mut friction_j) = (0, 0.0);
         for (c, ((((out, shear), normal), recs), first)) in outs
             .into_iter()
             .zip(shears)
@@ -464,23 +520,37 @@ mod tests {
             bits.push(st.friction_j.to_bits());
             bits.push(st.broken_bond_j.to_bits());
             bits.extend(st.broken.iter().map(|&b| b as u64));
+            broken += st.broken.len();
+            friction_j += st.friction_j;
         }
+        let v3 = |v: Vec3| [v.x, v.y, v.z].map(f64::to_bits);
         for o in &out {
-            bits.extend([o.force_n.x, o.torque_second.y].map(f64::to_bits));
+            bits.extend(v3(o.force_n).into_iter().chain(v3(o.torque_second)));
+        }
+        for (v, n) in shear.iter().zip(&normal) {
+            bits.extend(v3(*v).into_iter().chain([n.to_bits()]));
         }
         for fi in &first {
-            bits.extend([fi[0].z, fi[1].x].map(f64::to_bits));
+            bits.extend(v3(fi[0]).into_iter().chain(v3(fi[1])));
         }
         for r in &recs {
+            bits.extend([r.normal_force_n, r.twist_moment_n_m].map(f64::to_bits));
             bits.extend(
-                [r.normal_force_n, r.shear_force_n.y, r.bending_moment_n_m.z].map(f64::to_bits),
+                v3(r.shear_force_n)
+                    .into_iter()
+                    .chain(v3(r.bending_moment_n_m)),
             );
+            bits.push(r.status as u64);
         }
-        bits
+        PassBits {
+            bits,
+            broken,
+            friction_j,
+        }
     }
 
     #[test]
-    fn avx2_and_generic_chunk_code_give_the_same_bits() {
+    fn packet_and_scalar_kernels_give_the_same_bits() {
         if !std::arch::is_x86_feature_detected!("avx2") {
             eprintln!("no AVX2 on this CPU: only the generic path exists");
             return;
@@ -498,7 +568,8 @@ mod tests {
         for i in 0..n {
             for j in 0..n {
                 for k in 0..n {
-                    let x = Vec3::new(i as f64, j as f64, k as f64) * 1.95e-3;
+                    // Touching along x and y, 0.03 mm apart (bonded, open) along z.
+                    let x = Vec3::new(i as f64 * 1.95e-3, j as f64 * 1.95e-3, k as f64 * 2.03e-3);
                     p.push(
                         x + Vec3::new(rnd(), rnd(), rnd()) * 4e-5,
                         1e-3,
@@ -523,12 +594,35 @@ mod tests {
         m.rock_rock.bond_tensile_strength_mpa = 5.0;
         let cfg = SolverConfig::for_particles(&p);
         let mut s = Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap();
-        for _ in 0..20 {
-            s.step().unwrap();
-        }
         assert!(s.links.chunk_particle.len() > 3, "several chunks");
-        let generic = run_all(&s, chunk_body);
-        let avx2 = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
-        assert_eq!(generic, avx2);
+        // Compare one pass of both kernels at several points of a run in
+        // which bonds break, contacts slide and bonded pairs open.
+        let (mut broken, mut sliding, mut open_bonds) = (0, 0, 0);
+        for _ in 0..8 {
+            for _ in 0..15 {
+                s.step().unwrap();
+            }
+            let generic = run_all(&s, chunk_body);
+            let packet = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
+            assert!(generic.bits == packet.bits, "the kernels differ");
+            broken += generic.broken;
+            sliding += (generic.friction_j > 0.0) as usize;
+            open_bonds += s
+                .bonds
+                .records
+                .iter()
+                .filter(|r| r.status == BondStatus::Intact)
+                .filter(|r| {
+                    let [i, j] = r.ends.map(|e| e as usize);
+                    let p = &s.particles;
+                    (p.position_m[j] - p.position_m[i]).norm() > p.radius_m[i] + p.radius_m[j]
+                })
+                .count();
+        }
+        eprintln!("compared passes: {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs");
+        assert!(
+            broken > 0 && sliding > 0 && open_bonds > 0,
+            "the state exercises every branch"
+        );
     }
 }

@@ -1,0 +1,352 @@
+//! Four-lane f64 values for the packet pair kernel ([`super::pair_packet`]),
+//! on x86-64 AVX registers.
+//!
+//! Every operation is the scalar IEEE operation applied lane by lane (add,
+//! sub, mul, div, sqrt are correctly rounded in both forms; nothing is fused
+//! or reassociated; comparisons use the predicates of Rust's operators, NaN
+//! included), so a lane gives the same bits as the scalar code. Branches of
+//! the scalar laws become masks ([`M4`]) and selects.
+//!
+//! NOTE: the AVX intrinsics are only reached from code compiled with AVX2
+//! enabled (`pairs::run_chunk_avx2`, after a run-time check); every function
+//! here is `#[inline(always)]`, so it is inlined into that code.
+
+use crate::vec3::Vec3;
+use std::arch::x86_64::*;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// Four f64 lanes.
+#[derive(Clone, Copy)]
+pub struct F4(__m256d);
+
+/// Four lane masks: all bits set (true) or clear (false).
+#[derive(Clone, Copy)]
+pub struct M4(__m256d);
+
+impl std::fmt::Debug for F4 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "F4({:?})", self.to_array())
+    }
+}
+
+/// Per-lane comparison with the predicate `P` (an `_CMP_*` constant).
+#[inline(always)]
+fn cmp<const P: i32>(a: F4, b: F4) -> M4 {
+    // SAFETY: AVX is available wherever this is reached (module note).
+    M4(unsafe { _mm256_cmp_pd::<P>(a.0, b.0) })
+}
+
+impl F4 {
+    /// Lanes from an array.
+    #[inline(always)]
+    pub fn new(a: [f64; 4]) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe { _mm256_set_pd(a[3], a[2], a[1], a[0]) })
+    }
+
+    /// All lanes `x`.
+    #[inline(always)]
+    pub fn splat(x: f64) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe { _mm256_set1_pd(x) })
+    }
+
+    /// The lanes as an array.
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; 4] {
+        let mut a = [0.0; 4];
+        // SAFETY: see the module note; `a` holds four f64.
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+        a
+    }
+
+    /// Lane `k`.
+    #[inline(always)]
+    pub fn lane(self, k: usize) -> f64 {
+        self.to_array()[k]
+    }
+
+    /// Lane-wise square root (IEEE, as `f64::sqrt`).
+    #[inline(always)]
+    pub fn sqrt(self) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe { _mm256_sqrt_pd(self.0) })
+    }
+
+    /// Lane-wise absolute value (clears the sign bit, as `f64::abs`).
+    #[inline(always)]
+    pub fn abs(self) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+    }
+
+    /// `self < o` per lane.
+    #[inline(always)]
+    pub fn lt(self, o: F4) -> M4 {
+        cmp::<_CMP_LT_OQ>(self, o)
+    }
+
+    /// `self <= o` per lane.
+    #[inline(always)]
+    pub fn le(self, o: F4) -> M4 {
+        cmp::<_CMP_LE_OQ>(self, o)
+    }
+
+    /// `self > o` per lane.
+    #[inline(always)]
+    pub fn gt(self, o: F4) -> M4 {
+        cmp::<_CMP_GT_OQ>(self, o)
+    }
+
+    /// `self >= o` per lane.
+    #[inline(always)]
+    pub fn ge(self, o: F4) -> M4 {
+        cmp::<_CMP_GE_OQ>(self, o)
+    }
+
+    /// `self != o` per lane (true on NaN, as the scalar `!=`).
+    #[inline(always)]
+    pub fn ne(self, o: F4) -> M4 {
+        cmp::<_CMP_NEQ_UQ>(self, o)
+    }
+
+    /// `self == o` per lane.
+    #[inline(always)]
+    pub fn eq(self, o: F4) -> M4 {
+        cmp::<_CMP_EQ_OQ>(self, o)
+    }
+}
+
+impl M4 {
+    /// Mask from bools.
+    #[inline(always)]
+    pub fn from_bools(b: [bool; 4]) -> M4 {
+        let m = |x: bool| if x { -1i64 } else { 0 };
+        // SAFETY: see the module note.
+        M4(unsafe { _mm256_castsi256_pd(_mm256_set_epi64x(m(b[3]), m(b[2]), m(b[1]), m(b[0]))) })
+    }
+
+    /// Lane-wise and.
+    #[inline(always)]
+    pub fn and(self, o: M4) -> M4 {
+        // SAFETY: see the module note.
+        M4(unsafe { _mm256_and_pd(self.0, o.0) })
+    }
+
+    /// Lane-wise or.
+    #[inline(always)]
+    pub fn or(self, o: M4) -> M4 {
+        // SAFETY: see the module note.
+        M4(unsafe { _mm256_or_pd(self.0, o.0) })
+    }
+
+    /// Lane-wise not.
+    #[inline(always)]
+    pub fn not(self) -> M4 {
+        // SAFETY: see the module note.
+        M4(unsafe { _mm256_xor_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))) })
+    }
+
+    /// The lanes as bits (lane k is bit k).
+    #[inline(always)]
+    pub fn bits(self) -> u32 {
+        // SAFETY: see the module note.
+        unsafe { _mm256_movemask_pd(self.0) as u32 }
+    }
+
+    /// True when some lane is set.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        self.bits() != 0
+    }
+
+    /// Per lane: `a` where set, else `b` (bit-exact, no arithmetic).
+    #[inline(always)]
+    pub fn select(self, a: F4, b: F4) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe { _mm256_blendv_pd(b.0, a.0, self.0) })
+    }
+
+    /// [`M4::select`] on each component.
+    #[inline(always)]
+    pub fn select3(self, a: V4, b: V4) -> V4 {
+        V4 {
+            x: self.select(a.x, b.x),
+            y: self.select(a.y, b.y),
+            z: self.select(a.z, b.z),
+        }
+    }
+}
+
+/// Lane-wise binary operators on the AVX intrinsic `$f`.
+macro_rules! lane_op {
+    ($tr:ident, $m:ident, $f:ident) => {
+        impl $tr for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $m(self, o: F4) -> F4 {
+                // SAFETY: see the module note.
+                F4(unsafe { $f(self.0, o.0) })
+            }
+        }
+    };
+}
+lane_op!(Add, add, _mm256_add_pd);
+lane_op!(Sub, sub, _mm256_sub_pd);
+lane_op!(Mul, mul, _mm256_mul_pd);
+lane_op!(Div, div, _mm256_div_pd);
+
+impl Neg for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn neg(self) -> F4 {
+        // SAFETY: see the module note (flips the sign bit, as the scalar `-x`).
+        F4(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+    }
+}
+
+/// Four 3-vectors, one per lane (component arrays).
+#[derive(Debug, Clone, Copy)]
+pub struct V4 {
+    /// x components.
+    pub x: F4,
+    /// y components.
+    pub y: F4,
+    /// z components.
+    pub z: F4,
+}
+
+impl V4 {
+    /// All lanes `v`.
+    #[inline(always)]
+    pub fn splat(v: Vec3) -> V4 {
+        V4 {
+            x: F4::splat(v.x),
+            y: F4::splat(v.y),
+            z: F4::splat(v.z),
+        }
+    }
+
+    /// Lanes from four vectors.
+    #[inline(always)]
+    pub fn from_lanes(v: [Vec3; 4]) -> V4 {
+        V4 {
+            x: F4::new([v[0].x, v[1].x, v[2].x, v[3].x]),
+            y: F4::new([v[0].y, v[1].y, v[2].y, v[3].y]),
+            z: F4::new([v[0].z, v[1].z, v[2].z, v[3].z]),
+        }
+    }
+
+    /// Lane `k` as a vector.
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> Vec3 {
+        Vec3::new(self.x.lane(k), self.y.lane(k), self.z.lane(k))
+    }
+
+    /// The lanes as vectors.
+    #[inline(always)]
+    pub fn to_lanes(self) -> [Vec3; 4] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        std::array::from_fn(|k| Vec3::new(x[k], y[k], z[k]))
+    }
+
+    /// Dot product per lane (x·x + y·y + z·z order, as [`Vec3::dot`]).
+    #[inline(always)]
+    pub fn dot(self, o: V4) -> F4 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// Squared norm per lane.
+    #[inline(always)]
+    pub fn norm2(self) -> F4 {
+        self.dot(self)
+    }
+
+    /// Cross product per lane (as [`Vec3::cross`]).
+    #[inline(always)]
+    pub fn cross(self, o: V4) -> V4 {
+        V4 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
+    }
+
+    /// Scale every component by `s`.
+    #[inline(always)]
+    pub fn scale(self, s: F4) -> V4 {
+        V4 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+}
+
+impl Add for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn add(self, o: V4) -> V4 {
+        V4 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+}
+
+impl Sub for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn sub(self, o: V4) -> V4 {
+        V4 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_match_scalar_ops_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let a = [0.1, -3.7, 1e-300, 7.0];
+        let b = [0.3, 2.9, 3e-10, -0.0];
+        let (fa, fb) = (F4::new(a), F4::new(b));
+        let bits = |x: F4| x.to_array().map(f64::to_bits);
+        assert_eq!(
+            bits(fa + fb),
+            std::array::from_fn(|k| (a[k] + b[k]).to_bits())
+        );
+        assert_eq!(
+            bits(fa * fb - fb),
+            std::array::from_fn(|k| (a[k] * b[k] - b[k]).to_bits())
+        );
+        assert_eq!(
+            bits(fa / fb),
+            std::array::from_fn(|k| (a[k] / b[k]).to_bits())
+        );
+        assert_eq!(bits(-fb), std::array::from_fn(|k| (-b[k]).to_bits()));
+        assert_eq!(
+            bits(fa.abs().sqrt()),
+            std::array::from_fn(|k| a[k].abs().sqrt().to_bits())
+        );
+        let m = fa.lt(fb);
+        assert_eq!(m.bits(), 0b0111);
+        assert_eq!(m.select(fa, fb).to_array(), [0.1, -3.7, 1e-300, -0.0]);
+        assert!(m.any() && !m.and(m.not()).any() && m.or(m.not()).bits() == 0b1111);
+        assert_eq!(M4::from_bools([true, false, false, true]).bits(), 0b1001);
+        // NaN: unequal to everything (as the scalar `!=`), not less, not equal.
+        let nan = F4::new([f64::NAN, 0.0, -0.0, 1.0]);
+        let z = F4::splat(0.0);
+        assert_eq!(nan.ne(z).bits(), 0b1001);
+        assert_eq!(nan.eq(z).bits(), 0b0110);
+        assert_eq!(nan.lt(z).bits() | nan.ge(z).bits(), 0b1110);
+    }
+}

@@ -1,0 +1,367 @@
+//! The packet pair kernel: the fused pair pass of [`super::pairs`] on four
+//! consecutive pairs at a time ([`super::lanes`]), for CPUs with AVX2.
+//!
+//! Per packet: the four pairs' particle and pair state are loaded into lanes;
+//! the kinematics, the linear contact and the parallel bond are computed for
+//! all four lanes, the scalar laws' branches becoming masks and selects (the
+//! rare branches, the exact shear rotation and the friction cap, run only
+//! when some lane needs them); then a scalar pass in pair order writes each
+//! pair's state and output and adds the first-side sums, the friction loss
+//! and the broken bonds, exactly as [`super::pairs`]' scalar loop does.
+//! Every lane does the scalar IEEE operations in the scalar order, so the
+//! packet kernel gives the scalar kernel's bits (a test in `pairs.rs` proves
+//! it on a state with sliding contacts, open contacts and breaking bonds).
+
+use super::bonds::{break_energy, BondGeometry, BondRecord, BondStatus};
+use super::contacts::{contact_open, slide_loss, Kin};
+use super::lanes::{F4, M4, V4};
+use super::pairs::{Chunk, PairInput, PairStep, SideOut, NO_BOND};
+use crate::particles::ParticleSet;
+use crate::vec3::Vec3;
+
+/// Pairs per packet.
+const LANES: usize = 4;
+
+/// Four scalars gathered by `f`.
+#[inline(always)]
+fn lanes1(f: impl Fn(usize) -> f64) -> F4 {
+    F4::new([f(0), f(1), f(2), f(3)])
+}
+
+/// Four vectors gathered by `f`.
+#[inline(always)]
+fn lanes3(f: impl Fn(usize) -> Vec3) -> V4 {
+    V4::from_lanes([f(0), f(1), f(2), f(3)])
+}
+
+/// [`super::contacts::rotate_into_plane`] on four lanes (same operations).
+#[inline(always)]
+fn rotate_into_plane(v: V4, n: V4) -> V4 {
+    let zero = F4::splat(0.0);
+    let m2 = v.norm2();
+    let d = v.dot(n);
+    let p = v - n.scale(d);
+    let x = d * d / m2;
+    let small = x.lt(F4::splat(1e-3));
+    let approx = p.scale(F4::splat(1.0) + x * (F4::splat(0.5) + F4::splat(0.375) * x));
+    let exact_needed = small.not().and(m2.ne(zero));
+    let r = if exact_needed.any() {
+        let p2 = p.norm2();
+        let exact = p2
+            .eq(zero)
+            .select3(V4::splat(Vec3::ZERO), p.scale((m2 / p2).sqrt()));
+        small.select3(approx, exact)
+    } else {
+        approx
+    };
+    m2.eq(zero).select3(v, r)
+}
+
+/// The pair kinematics of [`super::contacts::PairGeometry`] on four lanes.
+struct Geometry4 {
+    n: V4,
+    gap: F4,
+    li: F4,
+    lj: F4,
+    vn: F4,
+    vs: V4,
+}
+
+/// The contact results of four lanes.
+struct Contact4 {
+    /// Normal force, N.
+    fn_: F4,
+    /// Shear force rotated into the new plane, N.
+    f_rot: V4,
+    /// Trial shear force, N.
+    trial: V4,
+    /// Capped shear force (lanes that slide), N.
+    capped: V4,
+    /// Lanes that slide (touching only).
+    slide: M4,
+    /// Final shear force, N.
+    fs: V4,
+}
+
+/// The bond results of four lanes (meaningful where a bond is intact).
+struct Bond4 {
+    fn_old: F4,
+    mt_old: F4,
+    fs_old: V4,
+    mb_old: V4,
+    fn_new: F4,
+    mt_new: F4,
+    fs_new: V4,
+    mb_new: V4,
+    tensile: M4,
+    carries: M4,
+    /// Bond force and moment on the second particle, N and N·m.
+    force: V4,
+    moment: V4,
+}
+
+/// Particle kinematics of the four pairs `ii`-`jj`.
+#[inline(always)]
+fn geometry4(p: &Kin, ii: [usize; LANES], jj: [usize; LANES], d: V4, d2: F4) -> Geometry4 {
+    let zero = F4::splat(0.0);
+    let dist = d2.sqrt();
+    let n = dist.gt(zero).select3(
+        d.scale(F4::splat(1.0) / dist),
+        V4::splat(Vec3::new(0.0, 0.0, 1.0)),
+    );
+    let ri = lanes1(|l| p.r[ii[l]]);
+    let rj = lanes1(|l| p.r[jj[l]]);
+    let gap = dist - ri - rj;
+    let half = F4::splat(0.5);
+    let li = ri + half * gap;
+    let lj = rj + half * gap;
+    let wi = lanes3(|l| p.w[ii[l]]);
+    let wj = lanes3(|l| p.w[jj[l]]);
+    let w = wj.scale(lj) + wi.scale(li);
+    let vrel = lanes3(|l| p.v[jj[l]]) - lanes3(|l| p.v[ii[l]]) - w.cross(n);
+    let vn = vrel.dot(n);
+    Geometry4 {
+        n,
+        gap,
+        li,
+        lj,
+        vn,
+        vs: vrel - n.scale(vn),
+    }
+}
+
+/// [`super::contacts::contact_part`] on four lanes (results used where touching).
+#[inline(always)]
+fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching: M4) -> Contact4 {
+    let (kn, ks, mu) = (
+        lanes1(|l| coef[l][0]),
+        lanes1(|l| coef[l][1]),
+        lanes1(|l| coef[l][2]),
+    );
+    let zero = F4::splat(0.0);
+    let fn_ = kn * -g.gap;
+    let f_rot = rotate_into_plane(shear, g.n);
+    let trial = f_rot - g.vs.scale(ks * dt);
+    let cap = mu * fn_;
+    let m2 = trial.norm2();
+    let slide = m2.gt(cap * cap).and(touching);
+    let capped = if slide.any() {
+        let m = m2.sqrt();
+        m.gt(zero)
+            .select3(trial.scale(cap / m), V4::splat(Vec3::ZERO))
+    } else {
+        V4::splat(Vec3::ZERO)
+    };
+    Contact4 {
+        fn_,
+        f_rot,
+        trial,
+        capped,
+        slide,
+        fs: slide.select3(capped, trial),
+    }
+}
+
+/// [`super::bonds::bond_part`] on four lanes (results used where intact).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn bond4(
+    g: &Geometry4,
+    rec: [&BondRecord; LANES],
+    geo: [&BondGeometry; LANES],
+    dth: V4,
+    beta: F4,
+    dt: F4,
+    intact: M4,
+) -> Bond4 {
+    let zero = F4::splat(0.0);
+    let n = g.n;
+    let dth_n = dth.dot(n);
+    let dth_s = dth - n.scale(dth_n);
+    let fn_old = lanes1(|l| rec[l].normal_force_n);
+    let mt_old = lanes1(|l| rec[l].twist_moment_n_m);
+    let fs_old = rotate_into_plane(lanes3(|l| rec[l].shear_force_n), n);
+    let mb_old = rotate_into_plane(lanes3(|l| rec[l].bending_moment_n_m), n);
+    let fn_new = fn_old + lanes1(|l| geo[l].kn_area) * g.vn * dt;
+    let fs_new = fs_old - g.vs.scale(lanes1(|l| geo[l].ks_area) * dt);
+    let mt_new = mt_old - lanes1(|l| geo[l].ks_polar) * dth_n;
+    let mb_new = mb_old - dth_s.scale(lanes1(|l| geo[l].kn_inertia));
+    let inv_area = lanes1(|l| geo[l].inv_area);
+    let sigma_n = fn_new * inv_area;
+    let a = lanes1(|l| geo[l].tensile_pa) - sigma_n;
+    let bm = beta * lanes1(|l| geo[l].r_over_i);
+    let tensile = a.le(zero).or((bm * bm * mb_new.norm2()).ge(a * a));
+    let b = lanes1(|l| geo[l].cohesion_pa)
+        - sigma_n * lanes1(|l| geo[l].tan_phi)
+        - beta * mt_new.abs() * lanes1(|l| geo[l].r_over_j);
+    let shear = b
+        .le(zero)
+        .or((inv_area * inv_area * fs_new.norm2()).ge(b * b));
+    Bond4 {
+        fn_old,
+        mt_old,
+        fs_old,
+        mb_old,
+        fn_new,
+        mt_new,
+        fs_new,
+        mb_new,
+        tensile,
+        carries: intact.and(tensile.or(shear).not()),
+        force: n.scale(-fn_new) + fs_new,
+        moment: n.scale(mt_new) + mb_new,
+    }
+}
+
+/// A pair that neither touches nor has an intact bond (as the scalar early exit).
+#[inline(always)]
+fn write_idle(
+    coef: &[f64; 3],
+    has_record: bool,
+    out: &mut SideOut,
+    shear: &mut Vec3,
+    normal: &mut f64,
+    acc: &mut PairStep,
+) {
+    if *normal != 0.0 || *shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO) {
+        contact_open(coef, shear, normal, &mut acc.friction_j);
+        *out = SideOut::default();
+    }
+}
+
+/// All pairs of the chunk's first particles, four at a time.
+#[inline(always)]
+pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
+    let links = inp.links;
+    let c = ch.c;
+    let (pa, pb) = (
+        links.chunk_particle[c] as usize,
+        links.chunk_particle[c + 1] as usize,
+    );
+    let k0 = links.first_start[pa] as usize;
+    let k1 = links.first_start[pb] as usize;
+    let b0 = links.chunk_bond[c] as usize;
+    let kin = Kin::new(p);
+    let np = k1 - k0;
+    let pairs = &inp.pairs[k0..k1];
+    let coefficients = &inp.coefficients[k0..k1];
+    let bond_of = &links.bond_of[k0..k1];
+    let (out, shear, normal) = (&mut ch.out[..np], &mut ch.shear[..np], &mut ch.normal[..np]);
+    let first = &mut ch.first[..pb - pa];
+    first.fill([Vec3::ZERO; 2]);
+    let (none_rec, none_geo) = (BondRecord::new(0, 0), BondGeometry::default());
+    let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
+    let mut acc = PairStep::default();
+    let mut base = 0;
+    while base < np {
+        let valid = (np - base).min(LANES);
+        let ks: [usize; LANES] = std::array::from_fn(|l| base + l.min(valid - 1));
+        let ends = ks.map(|k| pairs[k]);
+        let (ii, jj) = (ends.map(|e| e[0] as usize), ends.map(|e| e[1] as usize));
+        let bl = ks.map(|k| bond_of[k]);
+        let intact_l: [bool; LANES] = std::array::from_fn(|l| {
+            bl[l] != NO_BOND && ch.recs[bl[l] as usize - b0].status == BondStatus::Intact
+        });
+        let d = lanes3(|l| kin.x[jj[l]]) - lanes3(|l| kin.x[ii[l]]);
+        let d2 = d.norm2();
+        let rr = lanes1(|l| kin.r[ii[l]]) + lanes1(|l| kin.r[jj[l]]);
+        let touching = d2.lt(rr * rr).and(d2.ne(zero));
+        let intact = M4::from_bools(intact_l);
+        let active = touching.or(intact);
+        if !active.any() {
+            for (l, &k) in ks.iter().enumerate().take(valid) {
+                let rec = bl[l] != NO_BOND;
+                write_idle(
+                    &coefficients[k],
+                    rec,
+                    &mut out[k],
+                    &mut shear[k],
+                    &mut normal[k],
+                    &mut acc,
+                );
+            }
+            base += LANES;
+            continue;
+        }
+        let g = geometry4(&kin, ii, jj, d, d2);
+        let coef = ks.map(|k| coefficients[k]);
+        let ct = contact4(&g, coef, lanes3(|l| shear[ks[l]]), dt, touching);
+        let rec: [&BondRecord; LANES] = std::array::from_fn(|l| match intact_l[l] {
+            true => &ch.recs[bl[l] as usize - b0],
+            false => &none_rec,
+        });
+        let geo: [&BondGeometry; LANES] = std::array::from_fn(|l| match intact_l[l] {
+            true => &inp.geometry[bl[l] as usize],
+            false => &none_geo,
+        });
+        let dth = (lanes3(|l| kin.w[jj[l]]) - lanes3(|l| kin.w[ii[l]])).scale(dt);
+        let bd = bond4(&g, rec, geo, dth, beta, dt, intact);
+        let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
+        let f = bd.carries.select3(f0 + bd.force, f0);
+        let m = bd.carries.select3(bd.moment, V4::splat(Vec3::ZERO));
+        let cx = g.n.cross(f);
+        let t_first = cx.scale(-g.li) - m;
+        let t_second = cx.scale(-g.lj) + m;
+        let (active, touching, slide) = (active.bits(), touching.bits(), ct.slide.bits());
+        let (carries, tensile) = (bd.carries.bits(), bd.tensile.bits());
+        let (fn_c, fs_c) = (ct.fn_.to_array(), ct.fs.to_lanes());
+        let (fn_b, mt_b) = (bd.fn_new.to_array(), bd.mt_new.to_array());
+        let (fs_b, mb_b) = (bd.fs_new.to_lanes(), bd.mb_new.to_lanes());
+        let (f, t_first, t_second) = (f.to_lanes(), t_first.to_lanes(), t_second.to_lanes());
+        for (l, &k) in ks.iter().enumerate().take(valid) {
+            let on = |bits: u32| bits >> l & 1 != 0;
+            if !on(active) {
+                let rec = bl[l] != NO_BOND;
+                write_idle(
+                    &coefficients[k],
+                    rec,
+                    &mut out[k],
+                    &mut shear[k],
+                    &mut normal[k],
+                    &mut acc,
+                );
+                continue;
+            }
+            if on(touching) {
+                let ks_l = coef[l][1];
+                if on(slide) && ks_l > 0.0 {
+                    acc.friction_j +=
+                        slide_loss(ct.f_rot.lane(l), ct.capped.lane(l), ct.trial.lane(l), ks_l);
+                }
+                shear[k] = fs_c[l];
+                normal[k] = fn_c[l];
+            } else {
+                contact_open(&coef[l], &mut shear[k], &mut normal[k], &mut acc.friction_j);
+            }
+            if intact_l[l] {
+                let b = bl[l];
+                let r = &mut ch.recs[b as usize - b0];
+                r.normal_force_n = fn_b[l];
+                r.shear_force_n = fs_b[l];
+                r.twist_moment_n_m = mt_b[l];
+                r.bending_moment_n_m = mb_b[l];
+                if !on(carries) {
+                    r.status = match on(tensile) {
+                        true => BondStatus::BrokenTensile,
+                        false => BondStatus::BrokenShear,
+                    };
+                    acc.broken_bond_j += break_energy(
+                        &inp.geometry[b as usize],
+                        [bd.fn_old.lane(l), bd.mt_old.lane(l), fn_b[l], mt_b[l]],
+                        [bd.fs_old.lane(l), bd.mb_old.lane(l), fs_b[l], mb_b[l]],
+                    );
+                    acc.broken.push(b);
+                }
+            }
+            out[k] = SideOut {
+                force_n: f[l],
+                torque_second: t_second[l],
+            };
+            let fp = &mut first[ii[l] - pa];
+            fp[0] -= f[l];
+            fp[1] += t_first[l];
+        }
+        base += LANES;
+    }
+    acc
+}
