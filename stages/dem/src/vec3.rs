@@ -8,8 +8,11 @@ use serde::{Deserialize, Serialize};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 /// A 3-vector (components in the unit of whatever it holds: m, m/s, N, ...).
+/// Laid out as three consecutive f64 (x, y, z), which the packet kernel's
+/// loads rely on.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(from = "[f64; 3]", into = "[f64; 3]")]
+#[repr(C)]
 pub struct Vec3 {
     /// x component.
     pub x: f64,

@@ -227,13 +227,21 @@ impl V4 {
         }
     }
 
-    /// Lanes from four vectors.
+    /// Lanes from four vectors in memory: (x, y) by 128-bit loads, split
+    /// into lanes by two unpacks; z by four scalar loads.
     #[inline(always)]
-    pub fn from_lanes(v: [Vec3; 4]) -> V4 {
-        V4 {
-            x: F4::new([v[0].x, v[1].x, v[2].x, v[3].x]),
-            y: F4::new([v[0].y, v[1].y, v[2].y, v[3].y]),
-            z: F4::new([v[0].z, v[1].z, v[2].z, v[3].z]),
+    pub fn gather(v: [&Vec3; 4]) -> V4 {
+        let xy = |k: usize| (v[k] as *const Vec3).cast::<f64>();
+        // SAFETY: see the module note; each load reads x and y of a `Vec3`
+        // (repr(C): three consecutive f64), inside the referenced value.
+        unsafe {
+            let a = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(_mm_loadu_pd(xy(0))), _mm_loadu_pd(xy(2)));
+            let b = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(_mm_loadu_pd(xy(1))), _mm_loadu_pd(xy(3)));
+            V4 {
+                x: F4(_mm256_unpacklo_pd(a, b)),
+                y: F4(_mm256_unpackhi_pd(a, b)),
+                z: F4::new([v[0].z, v[1].z, v[2].z, v[3].z]),
+            }
         }
     }
 
@@ -247,7 +255,8 @@ impl V4 {
     #[inline(always)]
     pub fn to_lanes(self) -> [Vec3; 4] {
         let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
-        std::array::from_fn(|k| Vec3::new(x[k], y[k], z[k]))
+        let v = |k: usize| Vec3::new(x[k], y[k], z[k]);
+        [v(0), v(1), v(2), v(3)]
     }
 
     /// Dot product per lane (x·x + y·y + z·z order, as [`Vec3::dot`]).
@@ -342,6 +351,9 @@ mod tests {
         assert_eq!(m.select(fa, fb).to_array(), [0.1, -3.7, 1e-300, -0.0]);
         assert!(m.any() && !m.and(m.not()).any() && m.or(m.not()).bits() == 0b1111);
         assert_eq!(M4::from_bools([true, false, false, true]).bits(), 0b1001);
+        let vs = [1.0, 2.0, 3.0, 4.0].map(|k| Vec3::new(k, 10.0 * k, 100.0 * k));
+        let g = V4::gather([&vs[0], &vs[1], &vs[2], &vs[3]]);
+        assert_eq!(g.to_lanes(), vs);
         // NaN: unequal to everything (as the scalar `!=`), not less, not equal.
         let nan = F4::new([f64::NAN, 0.0, -0.0, 1.0]);
         let z = F4::splat(0.0);

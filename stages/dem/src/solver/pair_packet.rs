@@ -15,12 +15,19 @@
 use super::bonds::{break_energy, BondGeometry, BondRecord, BondStatus};
 use super::contacts::{contact_open, slide_loss, Kin};
 use super::lanes::{F4, M4, V4};
-use super::pairs::{Chunk, PairInput, PairStep, SideOut, NO_BOND};
+use super::pairs::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep, SideOut, NO_BOND};
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 
 /// Pairs per packet.
 const LANES: usize = 4;
+
+/// Four values made by `f` from the lane index (an array literal: no
+/// iterator or drop guard in the hot loop, unlike `std::array::from_fn`).
+#[inline(always)]
+fn each<T>(f: impl Fn(usize) -> T) -> [T; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
 
 /// Four scalars gathered by `f`.
 #[inline(always)]
@@ -28,10 +35,10 @@ fn lanes1(f: impl Fn(usize) -> f64) -> F4 {
     F4::new([f(0), f(1), f(2), f(3)])
 }
 
-/// Four vectors gathered by `f`.
+/// Four vectors gathered from the references `f` gives.
 #[inline(always)]
-fn lanes3(f: impl Fn(usize) -> Vec3) -> V4 {
-    V4::from_lanes([f(0), f(1), f(2), f(3)])
+fn lanes3<'a>(f: impl Fn(usize) -> &'a Vec3) -> V4 {
+    V4::gather([f(0), f(1), f(2), f(3)])
 }
 
 /// [`super::contacts::rotate_into_plane`] on four lanes (same operations).
@@ -115,10 +122,10 @@ fn geometry4(p: &Kin, ii: [usize; LANES], jj: [usize; LANES], d: V4, d2: F4) -> 
     let half = F4::splat(0.5);
     let li = ri + half * gap;
     let lj = rj + half * gap;
-    let wi = lanes3(|l| p.w[ii[l]]);
-    let wj = lanes3(|l| p.w[jj[l]]);
+    let wi = lanes3(|l| &p.w[ii[l]]);
+    let wj = lanes3(|l| &p.w[jj[l]]);
     let w = wj.scale(lj) + wi.scale(li);
-    let vrel = lanes3(|l| p.v[jj[l]]) - lanes3(|l| p.v[ii[l]]) - w.cross(n);
+    let vrel = lanes3(|l| &p.v[jj[l]]) - lanes3(|l| &p.v[ii[l]]) - w.cross(n);
     let vn = vrel.dot(n);
     Geometry4 {
         n,
@@ -180,8 +187,8 @@ fn bond4(
     let dth_s = dth - n.scale(dth_n);
     let fn_old = lanes1(|l| rec[l].normal_force_n);
     let mt_old = lanes1(|l| rec[l].twist_moment_n_m);
-    let fs_old = rotate_into_plane(lanes3(|l| rec[l].shear_force_n), n);
-    let mb_old = rotate_into_plane(lanes3(|l| rec[l].bending_moment_n_m), n);
+    let fs_old = rotate_into_plane(lanes3(|l| &rec[l].shear_force_n), n);
+    let mb_old = rotate_into_plane(lanes3(|l| &rec[l].bending_moment_n_m), n);
     let fn_new = fn_old + lanes1(|l| geo[l].kn_area) * g.vn * dt;
     let fs_new = fs_old - g.vs.scale(lanes1(|l| geo[l].ks_area) * dt);
     let mt_new = mt_old - lanes1(|l| geo[l].ks_polar) * dth_n;
@@ -232,20 +239,14 @@ fn write_idle(
 /// All pairs of the chunk's first particles, four at a time.
 #[inline(always)]
 pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
-    let links = inp.links;
-    let c = ch.c;
-    let (pa, pb) = (
-        links.chunk_particle[c] as usize,
-        links.chunk_particle[c + 1] as usize,
-    );
-    let k0 = links.first_start[pa] as usize;
-    let k1 = links.first_start[pb] as usize;
-    let b0 = links.chunk_bond[c] as usize;
+    let ChunkRange { pa, pb, k0, k1, b0 } = ChunkRange::of(inp.links, ch.c);
     let kin = Kin::new(p);
+    let ChunkPairs {
+        ends: pairs,
+        coefficients,
+        bond_of,
+    } = ChunkPairs::of(inp, k0, k1);
     let np = k1 - k0;
-    let pairs = &inp.pairs[k0..k1];
-    let coefficients = &inp.coefficients[k0..k1];
-    let bond_of = &links.bond_of[k0..k1];
     let (out, shear, normal) = (&mut ch.out[..np], &mut ch.shear[..np], &mut ch.normal[..np]);
     let first = &mut ch.first[..pb - pa];
     first.fill([Vec3::ZERO; 2]);
@@ -255,14 +256,14 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let mut base = 0;
     while base < np {
         let valid = (np - base).min(LANES);
-        let ks: [usize; LANES] = std::array::from_fn(|l| base + l.min(valid - 1));
-        let ends = ks.map(|k| pairs[k]);
-        let (ii, jj) = (ends.map(|e| e[0] as usize), ends.map(|e| e[1] as usize));
-        let bl = ks.map(|k| bond_of[k]);
-        let intact_l: [bool; LANES] = std::array::from_fn(|l| {
+        let ks: [usize; LANES] = each(|l| base + l.min(valid - 1));
+        let ends = each(|l| pairs[ks[l]]);
+        let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));
+        let bl = each(|l| bond_of[ks[l]]);
+        let intact_l: [bool; LANES] = each(|l| {
             bl[l] != NO_BOND && ch.recs[bl[l] as usize - b0].status == BondStatus::Intact
         });
-        let d = lanes3(|l| kin.x[jj[l]]) - lanes3(|l| kin.x[ii[l]]);
+        let d = lanes3(|l| &kin.x[jj[l]]) - lanes3(|l| &kin.x[ii[l]]);
         let d2 = d.norm2();
         let rr = lanes1(|l| kin.r[ii[l]]) + lanes1(|l| kin.r[jj[l]]);
         let touching = d2.lt(rr * rr).and(d2.ne(zero));
@@ -284,17 +285,17 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             continue;
         }
         let g = geometry4(&kin, ii, jj, d, d2);
-        let coef = ks.map(|k| coefficients[k]);
-        let ct = contact4(&g, coef, lanes3(|l| shear[ks[l]]), dt, touching);
-        let rec: [&BondRecord; LANES] = std::array::from_fn(|l| match intact_l[l] {
+        let coef = each(|l| coefficients[ks[l]]);
+        let ct = contact4(&g, coef, lanes3(|l| &shear[ks[l]]), dt, touching);
+        let rec: [&BondRecord; LANES] = each(|l| match intact_l[l] {
             true => &ch.recs[bl[l] as usize - b0],
             false => &none_rec,
         });
-        let geo: [&BondGeometry; LANES] = std::array::from_fn(|l| match intact_l[l] {
+        let geo: [&BondGeometry; LANES] = each(|l| match intact_l[l] {
             true => &inp.geometry[bl[l] as usize],
             false => &none_geo,
         });
-        let dth = (lanes3(|l| kin.w[jj[l]]) - lanes3(|l| kin.w[ii[l]])).scale(dt);
+        let dth = (lanes3(|l| &kin.w[jj[l]]) - lanes3(|l| &kin.w[ii[l]])).scale(dt);
         let bd = bond4(&g, rec, geo, dth, beta, dt, intact);
         let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
         let f = bd.carries.select3(f0 + bd.force, f0);

@@ -251,6 +251,54 @@ pub fn compute(p: &ParticleSet, inp: &PairInput, st: PairState) -> PairStep {
     total
 }
 
+/// The ranges of one chunk: first particles `pa..pb`, pairs `k0..k1`, and
+/// its first bond record `b0` (its records are a contiguous run from there).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ChunkRange {
+    pub pa: usize,
+    pub pb: usize,
+    pub k0: usize,
+    pub k1: usize,
+    pub b0: usize,
+}
+
+impl ChunkRange {
+    /// Ranges of chunk `c`.
+    #[inline(always)]
+    pub fn of(links: &PairLinks, c: usize) -> Self {
+        let (pa, pb) = (
+            links.chunk_particle[c] as usize,
+            links.chunk_particle[c + 1] as usize,
+        );
+        ChunkRange {
+            pa,
+            pb,
+            k0: links.first_start[pa] as usize,
+            k1: links.first_start[pb] as usize,
+            b0: links.chunk_bond[c] as usize,
+        }
+    }
+}
+
+/// The constant per-pair inputs of the pairs `k0..k1` of a chunk.
+pub(super) struct ChunkPairs<'a> {
+    pub ends: &'a [[u32; 2]],
+    pub coefficients: &'a [[f64; 3]],
+    pub bond_of: &'a [u32],
+}
+
+impl<'a> ChunkPairs<'a> {
+    /// Slices of `inp` for the pairs `k0..k1`.
+    #[inline(always)]
+    pub fn of(inp: &PairInput<'a>, k0: usize, k1: usize) -> Self {
+        ChunkPairs {
+            ends: &inp.pairs[k0..k1],
+            coefficients: &inp.coefficients[k0..k1],
+            bond_of: &inp.links.bond_of[k0..k1],
+        }
+    }
+}
+
 /// One chunk's mutable state.
 pub(super) struct Chunk<'a> {
     /// Chunk index.
@@ -338,19 +386,17 @@ unsafe fn run_chunk_avx2(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> Pa
 /// [`Kin`]), so the compiler drops most bounds checks; same operations.
 #[inline(always)]
 fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
-    let links = inp.links;
-    let c = ch.c;
-    let (pa, pb) = (links.chunk_particle[c], links.chunk_particle[c + 1]);
-    let k0 = links.first_start[pa as usize] as usize;
-    let k1 = links.first_start[pb as usize] as usize;
-    let b0 = links.chunk_bond[c];
+    let ChunkRange { pa, pb, k0, k1, b0 } = ChunkRange::of(inp.links, ch.c);
+    let b0 = b0 as u32;
     let kin = Kin::new(p);
+    let ChunkPairs {
+        ends: pairs,
+        coefficients,
+        bond_of,
+    } = ChunkPairs::of(inp, k0, k1);
     let np = k1 - k0;
-    let pairs = &inp.pairs[k0..k1];
-    let coefficients = &inp.coefficients[k0..k1];
-    let bond_of = &links.bond_of[k0..k1];
     let (out, shear, normal) = (&mut ch.out[..np], &mut ch.shear[..np], &mut ch.normal[..np]);
-    let starts = &links.first_start[pa as usize..pb as usize + 1];
+    let starts = &inp.links.first_start[pa..pb + 1];
     let mut acc = PairStep::default();
     for (w, fi) in starts.windows(2).zip(ch.first.iter_mut()) {
         let (mut f, mut t) = (Vec3::ZERO, Vec3::ZERO);
