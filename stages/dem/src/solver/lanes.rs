@@ -235,8 +235,14 @@ impl V4 {
         // SAFETY: see the module note; each load reads x and y of a `Vec3`
         // (repr(C): three consecutive f64), inside the referenced value.
         unsafe {
-            let a = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(_mm_loadu_pd(xy(0))), _mm_loadu_pd(xy(2)));
-            let b = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(_mm_loadu_pd(xy(1))), _mm_loadu_pd(xy(3)));
+            let a = _mm256_insertf128_pd::<1>(
+                _mm256_castpd128_pd256(_mm_loadu_pd(xy(0))),
+                _mm_loadu_pd(xy(2)),
+            );
+            let b = _mm256_insertf128_pd::<1>(
+                _mm256_castpd128_pd256(_mm_loadu_pd(xy(1))),
+                _mm_loadu_pd(xy(3)),
+            );
             V4 {
                 x: F4(_mm256_unpacklo_pd(a, b)),
                 y: F4(_mm256_unpackhi_pd(a, b)),

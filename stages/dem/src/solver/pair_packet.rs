@@ -260,9 +260,8 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let ends = each(|l| pairs[ks[l]]);
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));
         let bl = each(|l| bond_of[ks[l]]);
-        let intact_l: [bool; LANES] = each(|l| {
-            bl[l] != NO_BOND && ch.recs[bl[l] as usize - b0].status == BondStatus::Intact
-        });
+        let intact_l: [bool; LANES] =
+            each(|l| bl[l] != NO_BOND && ch.recs[bl[l] as usize - b0].status == BondStatus::Intact);
         let d = lanes3(|l| &kin.x[jj[l]]) - lanes3(|l| &kin.x[ii[l]]);
         let d2 = d.norm2();
         let rr = lanes1(|l| kin.r[ii[l]]) + lanes1(|l| kin.r[jj[l]]);
