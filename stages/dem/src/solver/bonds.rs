@@ -67,8 +67,11 @@ impl BondRecord {
 }
 
 /// Geometry and stiffness of a bond (derived, not stored in artifacts),
-/// kept compact (the products the force loop needs) for memory traffic.
+/// kept compact (the products the force loop needs) for memory traffic:
+/// eight f64, one 64-byte cache line. The strengths are per pair type
+/// ([`BondStrength`], looked up by [`BondSet::kind`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(align(64))]
 pub struct BondGeometry {
     /// R̄, m.
     pub radius_m: f64,
@@ -86,12 +89,35 @@ pub struct BondGeometry {
     pub r_over_i: f64,
     /// R̄/J̄, 1/m³.
     pub r_over_j: f64,
-    /// σ̄_c of the pair type, Pa.
+}
+
+/// Strength of the bonds of one pair type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondStrength {
+    /// σ̄_c, Pa.
     pub tensile_pa: f64,
-    /// c̄ of the pair type, Pa.
+    /// c̄, Pa.
     pub cohesion_pa: f64,
-    /// tan φ̄ of the pair type.
+    /// tan φ̄.
     pub tan_phi: f64,
+}
+
+impl BondStrength {
+    /// No strength limit (for lanes and bonds without a pair type).
+    pub const UNLIMITED: BondStrength = BondStrength {
+        tensile_pa: f64::INFINITY,
+        cohesion_pa: f64::INFINITY,
+        tan_phi: 0.0,
+    };
+
+    /// The strengths of the three pair types of `table`, by [`PairKind::index`].
+    pub fn of_table(table: &PairTable) -> [BondStrength; 3] {
+        table.pairs.map(|pk| BondStrength {
+            tensile_pa: pk.tensile_pa,
+            cohesion_pa: pk.cohesion_pa,
+            tan_phi: pk.tan_phi,
+        })
+    }
 }
 
 impl BondGeometry {
@@ -112,9 +138,6 @@ impl BondGeometry {
             inv_area: 1.0 / area,
             r_over_i: rb / inertia,
             r_over_j: rb / polar,
-            tensile_pa: f64::INFINITY,
-            cohesion_pa: f64::INFINITY,
-            tan_phi: 0.0,
         }
     }
 
@@ -151,6 +174,8 @@ pub struct BondSet {
     pub records: Vec<BondRecord>,
     /// Derived geometry (same order).
     pub geometry: Vec<BondGeometry>,
+    /// Pair type of each bond ([`PairKind::index`], same order).
+    pub kind: Vec<u8>,
     /// Last step's output.
     pub out: Vec<PairOut>,
     /// Per-particle adjacency.
@@ -172,6 +197,7 @@ impl BondSet {
         let mut s = BondSet {
             records,
             geometry: vec![BondGeometry::default(); n],
+            kind: vec![0; n],
             out: vec![PairOut::default(); n],
             adjacency: Adjacency::build(p.len(), &ends),
             broke_now: vec![false; n],
@@ -183,9 +209,11 @@ impl BondSet {
 
     /// Recompute geometry and stiffness (after a material change).
     pub fn refresh_geometry(&mut self, p: &ParticleSet, table: &PairTable) {
-        for (g, r) in self.geometry.iter_mut().zip(&self.records) {
+        for ((g, kind), r) in self.geometry.iter_mut().zip(&mut self.kind).zip(&self.records) {
             let (i, j) = (r.ends[0] as usize, r.ends[1] as usize);
-            let pk = &table.pairs[PairKind::of(p.phase[i], p.phase[j]).index()];
+            let k = PairKind::of(p.phase[i], p.phase[j]).index();
+            *kind = k as u8;
+            let pk = &table.pairs[k];
             *g = BondGeometry::new(
                 p.reference_radius_m[i],
                 p.reference_radius_m[j],
@@ -193,9 +221,6 @@ impl BondSet {
                 pk.bond_shear_fraction,
                 pk.radius_multiplier,
             );
-            g.tensile_pa = pk.tensile_pa;
-            g.cohesion_pa = pk.cohesion_pa;
-            g.tan_phi = pk.tan_phi;
         }
     }
 
@@ -220,25 +245,29 @@ impl BondSet {
     /// (see [`super::dissipation`]), summed over fixed chunks in order.
     pub fn compute(&mut self, p: &ParticleSet, table: &PairTable, dt_s: f64) -> bool {
         let beta = table.moment_contribution;
+        let strength = BondStrength::of_table(table);
         let parts: Vec<(bool, f64)> = self
             .records
             .par_chunks_mut(STEP_CHUNK)
             .zip(self.out.par_chunks_mut(STEP_CHUNK))
             .zip(self.geometry.par_chunks(STEP_CHUNK))
+            .zip(self.kind.par_chunks(STEP_CHUNK))
             .zip(self.broke_now.par_chunks_mut(STEP_CHUNK))
-            .map(|(((rec, out), g), broke)| {
+            .map(|((((rec, out), g), kind), broke)| {
                 let mut any = false;
                 let mut energy = 0.0;
-                for (((rec, out), g), broke) in rec
+                for ((((rec, out), g), kind), broke) in rec
                     .iter_mut()
                     .zip(out.iter_mut())
                     .zip(g.iter())
+                    .zip(kind.iter())
                     .zip(broke.iter_mut())
                 {
                     *broke = false;
                     if rec.status != BondStatus::Intact {
                         continue;
                     }
+                    let g = (g, &strength[*kind as usize]);
                     if let Some(e) = bond_force(p, beta, dt_s, rec, out, g) {
                         *broke = true;
                         any = true;
@@ -281,13 +310,13 @@ fn bond_force(
     dt_s: f64,
     rec: &mut BondRecord,
     out: &mut PairOut,
-    g: &BondGeometry,
+    (g, strength): (&BondGeometry, &BondStrength),
 ) -> Option<f64> {
     let (i, j) = (rec.ends[0] as usize, rec.ends[1] as usize);
     let d = p.position_m[j] - p.position_m[i];
     let pg = PairGeometry::new(&super::contacts::Kin::new(p), i, j, d, d.norm2());
     let dth = (p.angular_velocity_rad_per_s[j] - p.angular_velocity_rad_per_s[i]) * dt_s;
-    match bond_part(rec, g, beta, &pg, dth, dt_s) {
+    match bond_part(rec, (g, strength), beta, &pg, dth, dt_s) {
         BondPart::Broke(e) => {
             *out = PairOut::default();
             Some(e)
@@ -315,7 +344,7 @@ pub(crate) enum BondPart {
 #[inline(always)]
 pub(crate) fn bond_part(
     rec: &mut BondRecord,
-    g: &BondGeometry,
+    (g, strength): (&BondGeometry, &BondStrength),
     beta: f64,
     pg: &PairGeometry,
     dth: Vec3,
@@ -339,10 +368,10 @@ pub(crate) fn bond_part(
     let sigma_n = fn_new * g.inv_area;
     // σ̄ = σ̄_n + β̄·|M̄_b|·R̄/Ī ≥ σ̄_c and τ̄ = |F̄_s|/Ā + β̄·|M̄_t|·R̄/J̄ ≥ τ̄_c, each
     // tested as "the norm term reaches the rest" on squares (no square root).
-    let a = g.tensile_pa - sigma_n;
+    let a = strength.tensile_pa - sigma_n;
     let bm = beta * g.r_over_i;
     let tensile = a <= 0.0 || bm * bm * mb_new.norm2() >= a * a;
-    let b = g.cohesion_pa - sigma_n * g.tan_phi - beta * mt_new.abs() * g.r_over_j;
+    let b = strength.cohesion_pa - sigma_n * strength.tan_phi - beta * mt_new.abs() * g.r_over_j;
     let shear = b <= 0.0 || g.inv_area * g.inv_area * fs_new.norm2() >= b * b;
     let status = if tensile {
         BondStatus::BrokenTensile

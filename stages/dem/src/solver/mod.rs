@@ -389,6 +389,8 @@ impl Solver {
                 pairs: &c.pairs,
                 coefficients: &c.coefficients,
                 geometry: &self.bonds.geometry,
+                bond_kind: &self.bonds.kind,
+                strength: bonds::BondStrength::of_table(&self.table),
                 links: &self.links,
                 beta: self.table.moment_contribution,
                 dt_s: dt_incr,

@@ -12,7 +12,7 @@
 //! packet kernel gives the scalar kernel's bits (a test in `pairs.rs` proves
 //! it on a state with sliding contacts, open contacts and breaking bonds).
 
-use super::bonds::{break_energy, BondGeometry, BondRecord, BondStatus};
+use super::bonds::{break_energy, BondGeometry, BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};
 use super::lanes::{F4, M4, V4};
 use super::pairs::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep, SideOut, NO_BOND};
@@ -175,7 +175,7 @@ fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching:
 fn bond4(
     g: &Geometry4,
     rec: [&BondRecord; LANES],
-    geo: [&BondGeometry; LANES],
+    (geo, strength): ([&BondGeometry; LANES], [&BondStrength; LANES]),
     dth: V4,
     beta: F4,
     dt: F4,
@@ -195,11 +195,11 @@ fn bond4(
     let mb_new = mb_old - dth_s.scale(lanes1(|l| geo[l].kn_inertia));
     let inv_area = lanes1(|l| geo[l].inv_area);
     let sigma_n = fn_new * inv_area;
-    let a = lanes1(|l| geo[l].tensile_pa) - sigma_n;
+    let a = lanes1(|l| strength[l].tensile_pa) - sigma_n;
     let bm = beta * lanes1(|l| geo[l].r_over_i);
     let tensile = a.le(zero).or((bm * bm * mb_new.norm2()).ge(a * a));
-    let b = lanes1(|l| geo[l].cohesion_pa)
-        - sigma_n * lanes1(|l| geo[l].tan_phi)
+    let b = lanes1(|l| strength[l].cohesion_pa)
+        - sigma_n * lanes1(|l| strength[l].tan_phi)
         - beta * mt_new.abs() * lanes1(|l| geo[l].r_over_j);
     let shear = b
         .le(zero)
@@ -294,8 +294,12 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             true => &inp.geometry[bl[l] as usize],
             false => &none_geo,
         });
+        let strength: [&BondStrength; LANES] = each(|l| match intact_l[l] {
+            true => &inp.strength[inp.bond_kind[bl[l] as usize] as usize],
+            false => &BondStrength::UNLIMITED,
+        });
         let dth = (lanes3(|l| &kin.w[jj[l]]) - lanes3(|l| &kin.w[ii[l]])).scale(dt);
-        let bd = bond4(&g, rec, geo, dth, beta, dt, intact);
+        let bd = bond4(&g, rec, (geo, strength), dth, beta, dt, intact);
         let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
         let f = bd.carries.select3(f0 + bd.force, f0);
         let m = bd.carries.select3(bd.moment, V4::splat(Vec3::ZERO));

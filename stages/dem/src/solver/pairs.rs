@@ -17,7 +17,7 @@
 //!
 //! Determinism: per-chunk loss sums and break lists are folded in chunk order.
 
-use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus};
+use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, contact_part, Kin, PairGeometry};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
@@ -199,6 +199,10 @@ pub struct PairInput<'a> {
     pub coefficients: &'a [[f64; 3]],
     /// Bond geometry per record.
     pub geometry: &'a [BondGeometry],
+    /// Pair type per record ([`crate::particles::PairKind::index`]).
+    pub bond_kind: &'a [u8],
+    /// Bond strength per pair type.
+    pub strength: [BondStrength; 3],
     /// Links.
     pub links: &'a PairLinks,
     /// Moment contribution β̄.
@@ -483,7 +487,11 @@ fn one_pair(
     let mut m = Vec3::ZERO;
     if let Some((rec, b)) = bond {
         let dth = (p.w[j] - p.w[i]) * inp.dt_s;
-        match bond_part(rec, &inp.geometry[b as usize], inp.beta, &g, dth, inp.dt_s) {
+        let gs = (
+            &inp.geometry[b as usize],
+            &inp.strength[inp.bond_kind[b as usize] as usize],
+        );
+        match bond_part(rec, gs, inp.beta, &g, dth, inp.dt_s) {
             BondPart::Carries(fb, mb) => {
                 f += fb;
                 m = mb;
@@ -529,6 +537,8 @@ mod tests {
             pairs: &c.pairs,
             coefficients: &c.coefficients,
             geometry: &s.bonds.geometry,
+            bond_kind: &s.bonds.kind,
+            strength: BondStrength::of_table(&s.table),
             links: &s.links,
             beta: s.table.moment_contribution,
             dt_s: s.dt_s,
