@@ -209,7 +209,12 @@ impl BondSet {
 
     /// Recompute geometry and stiffness (after a material change).
     pub fn refresh_geometry(&mut self, p: &ParticleSet, table: &PairTable) {
-        for ((g, kind), r) in self.geometry.iter_mut().zip(&mut self.kind).zip(&self.records) {
+        for ((g, kind), r) in self
+            .geometry
+            .iter_mut()
+            .zip(&mut self.kind)
+            .zip(&self.records)
+        {
             let (i, j) = (r.ends[0] as usize, r.ends[1] as usize);
             let k = PairKind::of(p.phase[i], p.phase[j]).index();
             *kind = k as u8;

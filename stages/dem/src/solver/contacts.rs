@@ -41,9 +41,46 @@ pub struct ContactSet {
     pub out: Vec<SideOut>,
     /// Per-particle adjacency into `pairs`.
     pub adjacency: Adjacency,
-    /// Per pair [k_n (N/m), k_s (N/m), μ], from the radii and pair table of
-    /// the last refresh (every Verlet rebuild, ice change or growth).
-    pub coefficients: Vec<[f64; 3]>,
+    /// Per pair k_n, N/m, from the radii and pair table of the last refresh
+    /// (every Verlet rebuild, ice change or growth).
+    pub normal_stiffness_n_per_m: Vec<f64>,
+    /// Pair type of each pair ([`PairKind::index`]).
+    pub kind: Vec<u8>,
+    /// Per pair type [k_s/k_n, μ] of the last refresh.
+    pub kind_factors: [[f64; 2]; 3],
+}
+
+/// The contact coefficients [k_n (N/m), k_s (N/m), μ] of the pairs, from
+/// k_n per pair and the per-type factors (k_s = k_n·(k_s/k_n), the product
+/// the refresh used to store), so 9 bytes a pair are read, not 24.
+#[derive(Debug, Clone, Copy)]
+pub struct Coefficients<'a> {
+    /// k_n per pair, N/m.
+    pub kn: &'a [f64],
+    /// Pair type per pair.
+    pub kind: &'a [u8],
+    /// [k_s/k_n, μ] per pair type.
+    pub factors: [[f64; 2]; 3],
+}
+
+impl<'a> Coefficients<'a> {
+    /// The pairs `a..b`.
+    #[inline(always)]
+    pub fn slice(&self, a: usize, b: usize) -> Self {
+        Coefficients {
+            kn: &self.kn[a..b],
+            kind: &self.kind[a..b],
+            factors: self.factors,
+        }
+    }
+
+    /// [k_n, k_s, μ] of pair `k`.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> [f64; 3] {
+        let kn = self.kn[k];
+        let [shear_fraction, mu] = self.factors[self.kind[k] as usize];
+        [kn, kn * shear_fraction, mu]
+    }
 }
 
 /// Linear contact normal stiffness k_n = E_c·π·min(R1,R2)²/(R1+R2), N/m.
@@ -101,18 +138,35 @@ impl ContactSet {
 
     /// Recompute k_n, k_s and μ of every pair from the current radii.
     pub fn refresh_coefficients(&mut self, p: &ParticleSet, table: &PairTable) {
-        self.coefficients = self
+        self.kind = self
             .pairs
             .par_iter()
             .with_min_len(4096)
-            .map(|&[i, j]| {
+            .map(|&[i, j]| PairKind::of(p.phase[i as usize], p.phase[j as usize]).index() as u8)
+            .collect();
+        self.normal_stiffness_n_per_m = self
+            .pairs
+            .par_iter()
+            .zip(&self.kind)
+            .with_min_len(4096)
+            .map(|(&[i, j], &k)| {
                 let (i, j) = (i as usize, j as usize);
-                let pk = &table.pairs[PairKind::of(p.phase[i], p.phase[j]).index()];
-                let kn =
-                    contact_normal_stiffness(pk.contact_modulus_pa, p.radius_m[i], p.radius_m[j]);
-                [kn, kn * pk.contact_shear_fraction, pk.friction]
+                let pk = &table.pairs[k as usize];
+                contact_normal_stiffness(pk.contact_modulus_pa, p.radius_m[i], p.radius_m[j])
             })
             .collect();
+        self.kind_factors = table
+            .pairs
+            .map(|pk| [pk.contact_shear_fraction, pk.friction]);
+    }
+
+    /// The coefficients of the last refresh.
+    pub fn coefficients(&self) -> Coefficients<'_> {
+        Coefficients {
+            kn: &self.normal_stiffness_n_per_m,
+            kind: &self.kind,
+            factors: self.kind_factors,
+        }
     }
 
     /// Elastic energy stored in the contacts, J: Σ k_n·δ²/2 + |F_s|²/(2·k_s).

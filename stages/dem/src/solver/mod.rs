@@ -387,7 +387,11 @@ impl Solver {
             &self.particles,
             &pairs::PairInput {
                 pairs: &c.pairs,
-                coefficients: &c.coefficients,
+                coefficients: contacts::Coefficients {
+                    kn: &c.normal_stiffness_n_per_m,
+                    kind: &c.kind,
+                    factors: c.kind_factors,
+                },
                 geometry: &self.bonds.geometry,
                 bond_kind: &self.bonds.kind,
                 strength: bonds::BondStrength::of_table(&self.table),

@@ -272,7 +272,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             for (l, &k) in ks.iter().enumerate().take(valid) {
                 let rec = bl[l] != NO_BOND;
                 write_idle(
-                    &coefficients[k],
+                    &coefficients.get(k),
                     rec,
                     &mut out[k],
                     &mut shear[k],
@@ -284,7 +284,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             continue;
         }
         let g = geometry4(&kin, ii, jj, d, d2);
-        let coef = each(|l| coefficients[ks[l]]);
+        let coef = each(|l| coefficients.get(ks[l]));
         let ct = contact4(&g, coef, lanes3(|l| &shear[ks[l]]), dt, touching);
         let rec: [&BondRecord; LANES] = each(|l| match intact_l[l] {
             true => &ch.recs[bl[l] as usize - b0],
@@ -317,7 +317,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             if !on(active) {
                 let rec = bl[l] != NO_BOND;
                 write_idle(
-                    &coefficients[k],
+                    &coefficients.get(k),
                     rec,
                     &mut out[k],
                     &mut shear[k],

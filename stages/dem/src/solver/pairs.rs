@@ -18,7 +18,7 @@
 //! Determinism: per-chunk loss sums and break lists are folded in chunk order.
 
 use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus, BondStrength};
-use super::contacts::{contact_open, contact_part, Kin, PairGeometry};
+use super::contacts::{contact_open, contact_part, Coefficients, Kin, PairGeometry};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -196,7 +196,7 @@ pub struct PairInput<'a> {
     /// Candidate pairs.
     pub pairs: &'a [[u32; 2]],
     /// Contact [k_n, k_s, μ] per pair.
-    pub coefficients: &'a [[f64; 3]],
+    pub coefficients: Coefficients<'a>,
     /// Bond geometry per record.
     pub geometry: &'a [BondGeometry],
     /// Pair type per record ([`crate::particles::PairKind::index`]).
@@ -287,7 +287,7 @@ impl ChunkRange {
 /// The constant per-pair inputs of the pairs `k0..k1` of a chunk.
 pub(super) struct ChunkPairs<'a> {
     pub ends: &'a [[u32; 2]],
-    pub coefficients: &'a [[f64; 3]],
+    pub coefficients: Coefficients<'a>,
     pub bond_of: &'a [u32],
 }
 
@@ -297,7 +297,7 @@ impl<'a> ChunkPairs<'a> {
     pub fn of(inp: &PairInput<'a>, k0: usize, k1: usize) -> Self {
         ChunkPairs {
             ends: &inp.pairs[k0..k1],
-            coefficients: &inp.coefficients[k0..k1],
+            coefficients: inp.coefficients.slice(k0, k1),
             bond_of: &inp.links.bond_of[k0..k1],
         }
     }
@@ -415,7 +415,7 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
             };
             let pair = PairRef {
                 ends: pairs[kl],
-                coef: &coefficients[kl],
+                coef: &coefficients.get(kl),
             };
             if let Some((fk, tk)) = one_pair(
                 &kin,
@@ -535,7 +535,7 @@ mod tests {
         let mut first = s.first.clone();
         let inp = PairInput {
             pairs: &c.pairs,
-            coefficients: &c.coefficients,
+            coefficients: c.coefficients(),
             geometry: &s.bonds.geometry,
             bond_kind: &s.bonds.kind,
             strength: BondStrength::of_table(&s.table),
