@@ -220,19 +220,24 @@ fn bond4(
     }
 }
 
-/// A pair that neither touches nor has an intact bond (as the scalar early exit).
-#[inline(always)]
-fn write_idle(
-    coef: &[f64; 3],
-    has_record: bool,
-    out: &mut SideOut,
-    shear: &mut Vec3,
-    normal: &mut f64,
-    acc: &mut PairStep,
-) {
-    if *normal != 0.0 || *shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO) {
-        contact_open(coef, shear, normal, &mut acc.friction_j);
-        *out = SideOut::default();
+/// The chunk's per-pair state the write-back updates (chunk-local indices).
+struct PairSlots<'a> {
+    out: &'a mut [SideOut],
+    shear: &'a mut [Vec3],
+    normal: &'a mut [f64],
+}
+
+impl PairSlots<'_> {
+    /// Pair `k` neither touches nor has an intact bond, and its bond index is
+    /// `bond` ([`NO_BOND`] for none): as the scalar loop's early exit.
+    #[inline(always)]
+    fn idle(&mut self, coef: &[f64; 3], bond: u32, k: usize, acc: &mut PairStep) {
+        let (out, shear, normal) = (&mut self.out[k], &mut self.shear[k], &mut self.normal[k]);
+        let has_record = bond != NO_BOND;
+        if *normal != 0.0 || *shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO) {
+            contact_open(coef, shear, normal, &mut acc.friction_j);
+            *out = SideOut::default();
+        }
     }
 }
 
@@ -247,7 +252,11 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         bond_of,
     } = ChunkPairs::of(inp, k0, k1);
     let np = k1 - k0;
-    let (out, shear, normal) = (&mut ch.out[..np], &mut ch.shear[..np], &mut ch.normal[..np]);
+    let mut st = PairSlots {
+        out: &mut ch.out[..np],
+        shear: &mut ch.shear[..np],
+        normal: &mut ch.normal[..np],
+    };
     let first = &mut ch.first[..pb - pa];
     first.fill([Vec3::ZERO; 2]);
     let (none_rec, none_geo) = (BondRecord::new(0, 0), BondGeometry::default());
@@ -270,22 +279,14 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let active = touching.or(intact);
         if !active.any() {
             for (l, &k) in ks.iter().enumerate().take(valid) {
-                let rec = bl[l] != NO_BOND;
-                write_idle(
-                    &coefficients.get(k),
-                    rec,
-                    &mut out[k],
-                    &mut shear[k],
-                    &mut normal[k],
-                    &mut acc,
-                );
+                st.idle(&coefficients.get(k), bl[l], k, &mut acc);
             }
             base += LANES;
             continue;
         }
         let g = geometry4(&kin, ii, jj, d, d2);
         let coef = each(|l| coefficients.get(ks[l]));
-        let ct = contact4(&g, coef, lanes3(|l| &shear[ks[l]]), dt, touching);
+        let ct = contact4(&g, coef, lanes3(|l| &st.shear[ks[l]]), dt, touching);
         let rec: [&BondRecord; LANES] = each(|l| match intact_l[l] {
             true => &ch.recs[bl[l] as usize - b0],
             false => &none_rec,
@@ -315,15 +316,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         for (l, &k) in ks.iter().enumerate().take(valid) {
             let on = |bits: u32| bits >> l & 1 != 0;
             if !on(active) {
-                let rec = bl[l] != NO_BOND;
-                write_idle(
-                    &coefficients.get(k),
-                    rec,
-                    &mut out[k],
-                    &mut shear[k],
-                    &mut normal[k],
-                    &mut acc,
-                );
+                st.idle(&coef[l], bl[l], k, &mut acc);
                 continue;
             }
             if on(touching) {
@@ -332,10 +325,11 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
                     acc.friction_j +=
                         slide_loss(ct.f_rot.lane(l), ct.capped.lane(l), ct.trial.lane(l), ks_l);
                 }
-                shear[k] = fs_c[l];
-                normal[k] = fn_c[l];
+                st.shear[k] = fs_c[l];
+                st.normal[k] = fn_c[l];
             } else {
-                contact_open(&coef[l], &mut shear[k], &mut normal[k], &mut acc.friction_j);
+                let (shear, normal) = (&mut st.shear[k], &mut st.normal[k]);
+                contact_open(&coef[l], shear, normal, &mut acc.friction_j);
             }
             if intact_l[l] {
                 let b = bl[l];
@@ -357,7 +351,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
                     acc.broken.push(b);
                 }
             }
-            out[k] = SideOut {
+            st.out[k] = SideOut {
                 force_n: f[l],
                 torque_second: t_second[l],
             };
