@@ -13,6 +13,10 @@ use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
 
+/// How many particles ahead the integrate pass prefetches the
+/// second-side outputs it will gather.
+const GATHER_AHEAD: usize = 8;
+
 /// Sign with sign(0) = 0.
 #[inline]
 fn sgn(x: f64) -> f64 {
@@ -118,6 +122,7 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                 let i = base + k;
                 let mut f = ext[i];
                 let mut t = Vec3::ZERO;
+                inp.pairs.0.prefetch_second(inp.pairs.1, i + GATHER_AHEAD);
                 inp.pairs
                     .0
                     .gather(inp.pairs.1, &firsts[i], i, &mut f, &mut t);

@@ -22,6 +22,7 @@ pub mod neighbours;
 mod pair_packet;
 pub mod pairs;
 pub mod par;
+mod prefetch;
 pub mod stability;
 pub mod thermal;
 pub mod walls;

@@ -16,6 +16,7 @@ use super::bonds::{break_energy, BondGeometry, BondRecord, BondStatus, BondStren
 use super::contacts::{contact_open, slide_loss, Kin};
 use super::lanes::{F4, M4, V4};
 use super::pairs::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep, SideOut, NO_BOND};
+use super::prefetch::prefetch;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 
@@ -241,6 +242,22 @@ impl PairSlots<'_> {
     }
 }
 
+/// How many pairs ahead the packet kernel prefetches the second particles'
+/// kinematics (scattered by the spatial order, unlike the first particles).
+const SECOND_AHEAD: usize = 16;
+
+/// Hint the second particles' kinematics of the four pairs from `k` (chunk-local).
+#[inline(always)]
+fn prefetch_second(kin: &Kin, pairs: &[[u32; 2]], k: usize) {
+    for e in pairs.iter().skip(k).take(LANES) {
+        let j = e[1] as usize;
+        prefetch(&kin.x[j]);
+        prefetch(&kin.v[j]);
+        prefetch(&kin.w[j]);
+        prefetch(&kin.r[j]);
+    }
+}
+
 /// All pairs of the chunk's first particles, four at a time.
 #[inline(always)]
 pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
@@ -265,6 +282,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let mut base = 0;
     while base < np {
         let valid = (np - base).min(LANES);
+        prefetch_second(&kin, pairs, base + SECOND_AHEAD);
         let ks: [usize; LANES] = each(|l| base + l.min(valid - 1));
         let ends = each(|l| pairs[ks[l]]);
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));

@@ -140,6 +140,21 @@ impl PairLinks {
         }
     }
 
+    /// Hint that the second-side outputs of particle `i` will be gathered
+    /// soon (they lie scattered over the pair list); no-op past the end.
+    #[inline(always)]
+    pub fn prefetch_second(&self, out: &[SideOut], i: usize) {
+        if i + 1 < self.second_start.len() {
+            let (a, b) = (
+                self.second_start[i] as usize,
+                self.second_start[i + 1] as usize,
+            );
+            for &k in &self.second[a..b] {
+                super::prefetch::prefetch(&out[k as usize]);
+            }
+        }
+    }
+
     /// Sum the second-side outputs on particle `i` into force `f` and
     /// torque `t` (in pair order), then add its first-side sums `first`.
     #[inline(always)]
