@@ -161,6 +161,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn sign_is_one_minus_one_or_positive_zero() {
+        assert_eq!(sgn(2.5).to_bits(), 1.0f64.to_bits());
+        assert_eq!(sgn(-1e-300).to_bits(), (-1.0f64).to_bits());
+        for x in [0.0, -0.0, f64::NAN] {
+            assert_eq!(sgn(x).to_bits(), 0.0f64.to_bits(), "sgn({x})");
+        }
+    }
+
+    #[test]
     fn damping_opposes_velocity_with_fraction_of_force() {
         let d = damping(Vec3::new(2.0, -3.0, 1.0), Vec3::new(1.0, 1.0, 0.0), 0.7);
         assert!((d.x + 1.4).abs() < 1e-15 && (d.y + 2.1).abs() < 1e-15 && d.z == 0.0);

@@ -277,6 +277,14 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let first = &mut ch.first[..pb - pa];
     first.fill([Vec3::ZERO; 2]);
     let (none_rec, none_geo) = (BondRecord::new(0, 0), BondGeometry::default());
+    // The three pair types' strengths and, fourth, no limit (for lanes
+    // without an intact bond): a kind masked with 3 needs no bounds check.
+    let strengths = [
+        inp.strength[0],
+        inp.strength[1],
+        inp.strength[2],
+        BondStrength::UNLIMITED,
+    ];
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
     let mut base = 0;
@@ -314,8 +322,8 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             false => &none_geo,
         });
         let strength: [&BondStrength; LANES] = each(|l| match intact_l[l] {
-            true => &inp.strength[inp.bond_kind[bl[l] as usize] as usize],
-            false => &BondStrength::UNLIMITED,
+            true => &strengths[inp.bond_kind[bl[l] as usize] as usize & 3],
+            false => &strengths[3],
         });
         let dth = (lanes3(|l| &kin.w[jj[l]]) - lanes3(|l| &kin.w[ii[l]])).scale(dt);
         let bd = bond4(&g, rec, (geo, strength), dth, beta, dt, intact);
