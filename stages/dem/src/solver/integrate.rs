@@ -86,6 +86,8 @@ pub struct IntegrateInput<'a> {
     /// Verlet reference positions (for [`IntegrateFlags::moved2_m2`]); empty
     /// when their count differs from the particles'.
     pub verlet_ref: &'a [Vec3],
+    /// Prefetch the outputs to gather (see [`super::prefetch`]).
+    pub prefetch: bool,
 }
 
 /// Advance all particles by one step; the force of the step is also returned
@@ -122,7 +124,9 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
                 let i = base + k;
                 let mut f = ext[i];
                 let mut t = Vec3::ZERO;
-                inp.pairs.0.prefetch_second(inp.pairs.1, i + GATHER_AHEAD);
+                if inp.prefetch {
+                    inp.pairs.0.prefetch_second(inp.pairs.1, i + GATHER_AHEAD);
+                }
                 inp.pairs
                     .0
                     .gather(inp.pairs.1, &firsts[i], i, &mut f, &mut t);

@@ -383,6 +383,7 @@ impl Solver {
         // first step x(t − Δt) is not part of the history the bonds and shear
         // springs were made from, so their increments start at zero.
         let dt_incr = if self.step == 0 { 0.0 } else { self.dt_s };
+        let prefetch = self.particles.len() >= prefetch::PREFETCH_MIN_PARTICLES;
         let c = &mut self.contacts;
         let step = pairs::compute(
             &self.particles,
@@ -399,6 +400,7 @@ impl Solver {
                 links: &self.links,
                 beta: self.table.moment_contribution,
                 dt_s: dt_incr,
+                prefetch,
             },
             pairs::PairState {
                 out: &mut c.out,
@@ -431,6 +433,7 @@ impl Solver {
             domain: self.config.domain,
             mass_factor: &self.mass_factor,
             verlet_ref: self.verlet.reference_positions(),
+            prefetch,
         };
         let flags = integrate::integrate(&mut self.particles, &inp, &mut self.force);
         self.moved2 = (inp.verlet_ref.len() == self.particles.len()).then_some(flags.moved2_m2);

@@ -290,7 +290,9 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let mut base = 0;
     while base < np {
         let valid = (np - base).min(LANES);
-        prefetch_second(&kin, pairs, base + SECOND_AHEAD);
+        if inp.prefetch {
+            prefetch_second(&kin, pairs, base + SECOND_AHEAD);
+        }
         let ks: [usize; LANES] = each(|l| base + l.min(valid - 1));
         let ends = each(|l| pairs[ks[l]]);
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));

@@ -224,6 +224,9 @@ pub struct PairInput<'a> {
     pub beta: f64,
     /// Increment time step, s (0 on the first step).
     pub dt_s: f64,
+    /// Prefetch the second particles' kinematics (packet kernel; see
+    /// [`super::prefetch`]).
+    pub prefetch: bool,
 }
 
 /// One step of contacts and bonds over all pairs (see the module doc).
@@ -557,6 +560,7 @@ mod tests {
             links: &s.links,
             beta: s.table.moment_contribution,
             dt_s: s.dt_s,
+            prefetch: true,
         };
         let l = &s.links;
         let pb: Vec<u32> = l

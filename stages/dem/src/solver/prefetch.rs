@@ -1,8 +1,23 @@
 //! Software prefetch: a hint that the cache line holding a value will be
 //! read soon, for the two reads the hardware prefetcher cannot guess (the
 //! integrate pass's gather of second-side outputs, scattered over the pair
-//! list, and the bond records the pair pass reaches through an index).
-//! A hint only: it never changes a result.
+//! list, and the pair pass's second particles, scattered by the spatial
+//! order). A hint only: it never changes a result. (The bond records and
+//! geometry are read in order, and prefetching them gained nothing.)
+//!
+//! Worth it only when the pass's data does not fit the caches (about 1 kB
+//! a particle). Measured, the same binaries alternated in the same minutes
+//! (`docs/dem-speed.md`, "Session 6"):
+//! - 65,004 particles: the integrate pass 26–35 % and the pair pass 6–11 %
+//!   faster, the step 1.13× (2 threads) and 1.14× (1 thread);
+//! - 30,002: 1.08× at 1 thread, within the noise at 2 (0.95–1.03×);
+//! - 8,701 (~9 MB, inside the L3 cache): 8 % slower at 1 thread, from the
+//!   extra instructions.
+//!
+//! So the solver prefetches from [`PREFETCH_MIN_PARTICLES`] up.
+
+/// Particle count from which the pair and integrate passes prefetch.
+pub const PREFETCH_MIN_PARTICLES: usize = 40_000;
 
 /// Ask for the cache line of `v` to be brought towards L1.
 #[inline(always)]
