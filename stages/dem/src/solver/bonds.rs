@@ -125,6 +125,13 @@ impl BondGeometry {
     pub fn new(r1: f64, r2: f64, modulus_pa: f64, shear_fraction: f64, lambda: f64) -> Self {
         let rb = lambda * r1.min(r2);
         let kn = modulus_pa / (r1 + r2);
+        Self::from_parts(rb, kn, shear_fraction)
+    }
+
+    /// Geometry from the bond radius R̄ `rb`, m, the normal stiffness k̄_n
+    /// `kn`, Pa/m, and k̄_s/k̄_n (the packet kernel derives it the same way
+    /// from [`BondSet::stiffness`]).
+    pub fn from_parts(rb: f64, kn: f64, shear_fraction: f64) -> Self {
         let ks = kn * shear_fraction;
         let area = PI * rb * rb;
         let inertia = PI * rb.powi(4) / 4.0;
@@ -176,6 +183,13 @@ pub struct BondSet {
     pub geometry: Vec<BondGeometry>,
     /// Pair type of each bond ([`PairKind::index`], same order).
     pub kind: Vec<u8>,
+    /// [R̄ (m), k̄_n (Pa/m)] of each bond from the last refresh (same order):
+    /// with [`BondSet::shear_fraction`] they give the whole geometry
+    /// ([`BondGeometry::from_parts`]), 16 B a bond instead of 64, which the
+    /// packet kernel reads instead of `geometry`.
+    pub stiffness: Vec<[f64; 2]>,
+    /// k̄_s/k̄_n per pair type at the last refresh.
+    pub shear_fraction: [f64; 3],
     /// Last step's output.
     pub out: Vec<PairOut>,
     /// Per-particle adjacency.
@@ -198,6 +212,8 @@ impl BondSet {
             records,
             geometry: vec![BondGeometry::default(); n],
             kind: vec![0; n],
+            stiffness: vec![[0.0; 2]; n],
+            shear_fraction: [0.0; 3],
             out: vec![PairOut::default(); n],
             adjacency: Adjacency::build(p.len(), &ends),
             broke_now: vec![false; n],
@@ -209,23 +225,24 @@ impl BondSet {
 
     /// Recompute geometry and stiffness (after a material change).
     pub fn refresh_geometry(&mut self, p: &ParticleSet, table: &PairTable) {
-        for ((g, kind), r) in self
+        self.shear_fraction = table.pairs.map(|pk| pk.bond_shear_fraction);
+        for (((g, kind), st), r) in self
             .geometry
             .iter_mut()
             .zip(&mut self.kind)
+            .zip(&mut self.stiffness)
             .zip(&self.records)
         {
             let (i, j) = (r.ends[0] as usize, r.ends[1] as usize);
             let k = PairKind::of(p.phase[i], p.phase[j]).index();
             *kind = k as u8;
             let pk = &table.pairs[k];
-            *g = BondGeometry::new(
-                p.reference_radius_m[i],
-                p.reference_radius_m[j],
-                pk.bond_modulus_pa,
-                pk.bond_shear_fraction,
-                pk.radius_multiplier,
-            );
+            let (r1, r2) = (p.reference_radius_m[i], p.reference_radius_m[j]);
+            // As `BondGeometry::new`, keeping R̄ and k̄_n.
+            let rb = pk.radius_multiplier * r1.min(r2);
+            let kn = pk.bond_modulus_pa / (r1 + r2);
+            *st = [rb, kn];
+            *g = BondGeometry::from_parts(rb, kn, self.shear_fraction[k]);
         }
     }
 

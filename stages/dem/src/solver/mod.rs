@@ -383,6 +383,7 @@ impl Solver {
         // first step x(t − Δt) is not part of the history the bonds and shear
         // springs were made from, so their increments start at zero.
         let dt_incr = if self.step == 0 { 0.0 } else { self.dt_s };
+        // Prefetch only where the data does not fit the caches (`prefetch`).
         let prefetch = self.particles.len() >= prefetch::PREFETCH_MIN_PARTICLES;
         let c = &mut self.contacts;
         let step = pairs::compute(
@@ -395,6 +396,8 @@ impl Solver {
                     factors: c.kind_factors,
                 },
                 geometry: &self.bonds.geometry,
+                stiffness: &self.bonds.stiffness,
+                shear_fraction: self.bonds.shear_fraction,
                 bond_kind: &self.bonds.kind,
                 strength: bonds::BondStrength::of_table(&self.table),
                 links: &self.links,

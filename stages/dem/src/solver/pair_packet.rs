@@ -12,7 +12,7 @@
 //! packet kernel gives the scalar kernel's bits (a test in `pairs.rs` proves
 //! it on a state with sliding contacts, open contacts and breaking bonds).
 
-use super::bonds::{break_energy, BondGeometry, BondRecord, BondStatus, BondStrength};
+use super::bonds::{break_energy, BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};
 use super::lanes::{F4, M4, V4};
 use super::pairs::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep, SideOut, NO_BOND};
@@ -89,6 +89,40 @@ struct Contact4 {
     slide: M4,
     /// Final shear force, N.
     fs: V4,
+}
+
+/// The bond geometry of four lanes.
+struct Geo4 {
+    kn_area: F4,
+    ks_area: F4,
+    kn_inertia: F4,
+    ks_polar: F4,
+    inv_area: F4,
+    r_over_i: F4,
+    r_over_j: F4,
+}
+
+/// [`super::bonds::BondGeometry::from_parts`] on four lanes (same operations; the exact
+/// divisions by 4 and 2 as products with 1/4 and 1/2): from R̄ `rb`, k̄_n
+/// `kn` and k̄_s/k̄_n `sf`, so a packet reads 16 B a bond instead of 64.
+#[inline(always)]
+fn geo4(rb: F4, kn: F4, sf: F4) -> Geo4 {
+    let pi = F4::splat(std::f64::consts::PI);
+    let ks = kn * sf;
+    let area = pi * rb * rb;
+    let r2 = rb * rb;
+    let r4 = r2 * r2;
+    let inertia = pi * r4 * F4::splat(0.25);
+    let polar = pi * r4 * F4::splat(0.5);
+    Geo4 {
+        kn_area: kn * area,
+        ks_area: ks * area,
+        kn_inertia: kn * inertia,
+        ks_polar: ks * polar,
+        inv_area: F4::splat(1.0) / area,
+        r_over_i: rb / inertia,
+        r_over_j: rb / polar,
+    }
 }
 
 /// The bond results of four lanes (meaningful where a bond is intact).
@@ -176,7 +210,7 @@ fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching:
 fn bond4(
     g: &Geometry4,
     rec: [&BondRecord; LANES],
-    (geo, strength): ([&BondGeometry; LANES], [&BondStrength; LANES]),
+    (geo, strength): (&Geo4, [&BondStrength; LANES]),
     dth: V4,
     beta: F4,
     dt: F4,
@@ -190,18 +224,18 @@ fn bond4(
     let mt_old = lanes1(|l| rec[l].twist_moment_n_m);
     let fs_old = rotate_into_plane(lanes3(|l| &rec[l].shear_force_n), n);
     let mb_old = rotate_into_plane(lanes3(|l| &rec[l].bending_moment_n_m), n);
-    let fn_new = fn_old + lanes1(|l| geo[l].kn_area) * g.vn * dt;
-    let fs_new = fs_old - g.vs.scale(lanes1(|l| geo[l].ks_area) * dt);
-    let mt_new = mt_old - lanes1(|l| geo[l].ks_polar) * dth_n;
-    let mb_new = mb_old - dth_s.scale(lanes1(|l| geo[l].kn_inertia));
-    let inv_area = lanes1(|l| geo[l].inv_area);
+    let fn_new = fn_old + geo.kn_area * g.vn * dt;
+    let fs_new = fs_old - g.vs.scale(geo.ks_area * dt);
+    let mt_new = mt_old - geo.ks_polar * dth_n;
+    let mb_new = mb_old - dth_s.scale(geo.kn_inertia);
+    let inv_area = geo.inv_area;
     let sigma_n = fn_new * inv_area;
     let a = lanes1(|l| strength[l].tensile_pa) - sigma_n;
-    let bm = beta * lanes1(|l| geo[l].r_over_i);
+    let bm = beta * geo.r_over_i;
     let tensile = a.le(zero).or((bm * bm * mb_new.norm2()).ge(a * a));
     let b = lanes1(|l| strength[l].cohesion_pa)
         - sigma_n * lanes1(|l| strength[l].tan_phi)
-        - beta * mt_new.abs() * lanes1(|l| geo[l].r_over_j);
+        - beta * mt_new.abs() * geo.r_over_j;
     let shear = b
         .le(zero)
         .or((inv_area * inv_area * fs_new.norm2()).ge(b * b));
@@ -276,7 +310,9 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     };
     let first = &mut ch.first[..pb - pa];
     first.fill([Vec3::ZERO; 2]);
-    let (none_rec, none_geo) = (BondRecord::new(0, 0), BondGeometry::default());
+    let none_rec = BondRecord::new(0, 0);
+    let sf = inp.shear_fraction;
+    let shear_fraction = [sf[0], sf[1], sf[2], 0.0];
     // The three pair types' strengths and, fourth, no limit (for lanes
     // without an intact bond): a kind masked with 3 needs no bounds check.
     let strengths = [
@@ -319,16 +355,23 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             true => &ch.recs[bl[l] as usize - b0],
             false => &none_rec,
         });
-        let geo: [&BondGeometry; LANES] = each(|l| match intact_l[l] {
-            true => &inp.geometry[bl[l] as usize],
-            false => &none_geo,
+        // Pair type per lane; 3 (no limit, no stiffness) where no bond is intact.
+        let kind = each(|l| match intact_l[l] {
+            true => inp.bond_kind[bl[l] as usize] as usize & 3,
+            false => 3,
         });
-        let strength: [&BondStrength; LANES] = each(|l| match intact_l[l] {
-            true => &strengths[inp.bond_kind[bl[l] as usize] as usize & 3],
-            false => &strengths[3],
+        let stiff = each(|l| match intact_l[l] {
+            true => inp.stiffness[bl[l] as usize],
+            false => [1.0, 0.0],
         });
+        let geo = geo4(
+            lanes1(|l| stiff[l][0]),
+            lanes1(|l| stiff[l][1]),
+            lanes1(|l| shear_fraction[kind[l]]),
+        );
+        let strength: [&BondStrength; LANES] = each(|l| &strengths[kind[l]]);
         let dth = (lanes3(|l| &kin.w[jj[l]]) - lanes3(|l| &kin.w[ii[l]])).scale(dt);
-        let bd = bond4(&g, rec, (geo, strength), dth, beta, dt, intact);
+        let bd = bond4(&g, rec, (&geo, strength), dth, beta, dt, intact);
         let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
         let f = bd.carries.select3(f0 + bd.force, f0);
         let m = bd.carries.select3(bd.moment, V4::splat(Vec3::ZERO));
@@ -390,4 +433,64 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         base += LANES;
     }
     acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::bonds::BondGeometry;
+
+    /// The geometry the packet kernel derives from [R̄, k̄_n] has the bits of
+    /// the stored geometry, over radii from 10 µm to 10 mm and the
+    /// stiffnesses and ratios of rock, ice and water bonds.
+    #[test]
+    fn derived_bond_geometry_has_the_stored_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: the packet kernel never runs");
+            return;
+        }
+        let mut seed = 3u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..5_000 {
+            let rb = [(); LANES].map(|_| 1e-5 * 1e3f64.powf(rnd()));
+            let kn = [(); LANES].map(|_| 1e9 * 1e5f64.powf(rnd()));
+            let sf = [(); LANES].map(|_| 0.1 + 0.9 * rnd());
+            let g = geo4(F4::new(rb), F4::new(kn), F4::new(sf));
+            let lanes = [
+                g.kn_area,
+                g.ks_area,
+                g.kn_inertia,
+                g.ks_polar,
+                g.inv_area,
+                g.r_over_i,
+                g.r_over_j,
+            ]
+            .map(|f| f.to_array());
+            for l in 0..LANES {
+                let s = BondGeometry::from_parts(rb[l], kn[l], sf[l]);
+                let want = [
+                    s.kn_area,
+                    s.ks_area,
+                    s.kn_inertia,
+                    s.ks_polar,
+                    s.inv_area,
+                    s.r_over_i,
+                    s.r_over_j,
+                ];
+                for (k, w) in want.iter().enumerate() {
+                    assert_eq!(
+                        lanes[k][l].to_bits(),
+                        w.to_bits(),
+                        "field {k} at R̄ {}",
+                        rb[l]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -214,6 +214,10 @@ pub struct PairInput<'a> {
     pub coefficients: Coefficients<'a>,
     /// Bond geometry per record.
     pub geometry: &'a [BondGeometry],
+    /// [R̄, k̄_n] per record ([`super::bonds::BondSet::stiffness`]).
+    pub stiffness: &'a [[f64; 2]],
+    /// k̄_s/k̄_n per pair type, as the geometry was made with.
+    pub shear_fraction: [f64; 3],
     /// Pair type per record ([`crate::particles::PairKind::index`]).
     pub bond_kind: &'a [u8],
     /// Bond strength per pair type.
@@ -555,6 +559,8 @@ mod tests {
             pairs: &c.pairs,
             coefficients: c.coefficients(),
             geometry: &s.bonds.geometry,
+            stiffness: &s.bonds.stiffness,
+            shear_fraction: s.bonds.shear_fraction,
             bond_kind: &s.bonds.kind,
             strength: BondStrength::of_table(&s.table),
             links: &s.links,
@@ -677,6 +683,8 @@ mod tests {
             for _ in 0..15 {
                 s.step().unwrap();
             }
+            // The scalar kernel reads the stored geometry, the packet kernel
+            // derives it from [R̄, k̄_n]: this compares those too.
             let generic = run_all(&s, chunk_body);
             let packet = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
             assert!(generic.bits == packet.bits, "the kernels differ");
