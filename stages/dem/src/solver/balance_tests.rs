@@ -10,17 +10,7 @@ use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;
 
-/// Deterministic numbers in [0, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use super::test_rng::Lcg;
 
 /// An n³ cubic lattice (spacing `a`) of rock particles of radius 0.95-0.97 r,
 /// positions jittered by ±0.025 r so that the chains bend under load (with

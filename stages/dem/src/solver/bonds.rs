@@ -123,9 +123,14 @@ impl BondStrength {
 impl BondGeometry {
     /// Geometry from the reference radii and the pair table.
     pub fn new(r1: f64, r2: f64, modulus_pa: f64, shear_fraction: f64, lambda: f64) -> Self {
-        let rb = lambda * r1.min(r2);
-        let kn = modulus_pa / (r1 + r2);
+        let [rb, kn] = Self::radius_and_stiffness(r1, r2, modulus_pa, lambda);
         Self::from_parts(rb, kn, shear_fraction)
+    }
+
+    /// [R̄ = λ·min(R1, R2), m; k̄_n = Ē/(R1 + R2), Pa/m] of a bond between
+    /// particles of radii `r1`, `r2`, m.
+    pub fn radius_and_stiffness(r1: f64, r2: f64, modulus_pa: f64, lambda: f64) -> [f64; 2] {
+        [lambda * r1.min(r2), modulus_pa / (r1 + r2)]
     }
 
     /// Geometry from the bond radius R̄ `rb`, m, the normal stiffness k̄_n
@@ -237,12 +242,13 @@ impl BondSet {
             let k = PairKind::of(p.phase[i], p.phase[j]).index();
             *kind = k as u8;
             let pk = &table.pairs[k];
-            let (r1, r2) = (p.reference_radius_m[i], p.reference_radius_m[j]);
-            // As `BondGeometry::new`, keeping R̄ and k̄_n.
-            let rb = pk.radius_multiplier * r1.min(r2);
-            let kn = pk.bond_modulus_pa / (r1 + r2);
-            *st = [rb, kn];
-            *g = BondGeometry::from_parts(rb, kn, self.shear_fraction[k]);
+            *st = BondGeometry::radius_and_stiffness(
+                p.reference_radius_m[i],
+                p.reference_radius_m[j],
+                pk.bond_modulus_pa,
+                pk.radius_multiplier,
+            );
+            *g = BondGeometry::from_parts(st[0], st[1], self.shear_fraction[k]);
         }
     }
 

@@ -29,6 +29,8 @@ pub mod walls;
 
 #[cfg(test)]
 mod balance_tests;
+#[cfg(test)]
+mod test_rng;
 
 use crate::error::DemError;
 use crate::material::{MaterialParams, PairTable};

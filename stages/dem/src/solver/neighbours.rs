@@ -193,13 +193,8 @@ mod tests {
     fn grid_finds_the_same_pairs_as_brute_force() {
         let mut pos = Vec::new();
         let mut rad = Vec::new();
-        let mut s = 12345u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::solver::test_rng::Lcg(12345);
+        let mut rnd = || rng.next();
         for _ in 0..500 {
             pos.push(Vec3::new(rnd() * 0.02, rnd() * 0.02, rnd() * 0.05));
             rad.push(0.0008 + 0.0004 * rnd());

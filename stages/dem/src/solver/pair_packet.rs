@@ -282,7 +282,7 @@ const SECOND_AHEAD: usize = 16;
 
 /// Hint the second particles' kinematics of the four pairs from `k` (chunk-local).
 #[inline(always)]
-fn prefetch_second(kin: &Kin, pairs: &[[u32; 2]], k: usize) {
+fn prefetch_second_kinematics(kin: &Kin, pairs: &[[u32; 2]], k: usize) {
     for e in pairs.iter().skip(k).take(LANES) {
         let j = e[1] as usize;
         prefetch(&kin.x[j]);
@@ -327,7 +327,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     while base < np {
         let valid = (np - base).min(LANES);
         if inp.prefetch {
-            prefetch_second(&kin, pairs, base + SECOND_AHEAD);
+            prefetch_second_kinematics(&kin, pairs, base + SECOND_AHEAD);
         }
         let ks: [usize; LANES] = each(|l| base + l.min(valid - 1));
         let ends = each(|l| pairs[ks[l]]);
@@ -449,13 +449,8 @@ mod tests {
             eprintln!("no AVX2 on this CPU: the packet kernel never runs");
             return;
         }
-        let mut seed = 3u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::solver::test_rng::Lcg(3);
+        let mut rnd = || rng.next();
         for _ in 0..5_000 {
             let rb = [(); LANES].map(|_| 1e-5 * 1e3f64.powf(rnd()));
             let kn = [(); LANES].map(|_| 1e9 * 1e5f64.powf(rnd()));

@@ -85,15 +85,9 @@ pub fn bonded_cube_gap(n: usize, r: f64, gap: f64) -> (ParticleSet, Vec<BondReco
     (particles(&list), bonds)
 }
 
-/// Deterministic pseudo-random numbers in [0,1) for tests.
-pub struct Lcg(pub u64);
-impl Lcg {
-    /// Next number.
-    pub fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+/// Deterministic pseudo-random numbers in [0,1) for tests: the unit tests'
+/// generator (`src/solver/test_rng.rs`, only compiled for tests).
+#[path = "../../src/solver/test_rng.rs"]
+mod test_rng;
+#[allow(unused_imports)] // not every test binary draws numbers
+pub use test_rng::Lcg;

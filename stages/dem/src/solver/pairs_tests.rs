@@ -1,0 +1,152 @@
+//! The packet kernel against the scalar one, bit for bit (a child module of
+//! `pairs`, kept in its own file).
+
+use super::*;
+use crate::material::MaterialParams;
+use crate::particles::Phase;
+use crate::solver::{Solver, SolverConfig};
+
+/// What one pass over all chunks wrote, as bits, with the number of
+/// bonds that broke and the friction loss.
+struct PassBits {
+    bits: Vec<u64>,
+    broken: usize,
+    friction_j: f64,
+}
+
+/// Run every chunk of the solver's current state through `f`, on copies
+/// of the mutable state; return the bits of everything written.
+fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) -> PassBits {
+    let c = &s.contacts;
+    let (mut out, mut shear, mut normal) = (c.out.clone(), c.shear_n.clone(), c.normal_n.clone());
+    let mut recs = s.bonds.records.clone();
+    let mut first = s.first.clone();
+    let inp = PairInput {
+        pairs: &c.pairs,
+        coefficients: c.coefficients(),
+        geometry: &s.bonds.geometry,
+        stiffness: &s.bonds.stiffness,
+        shear_fraction: s.bonds.shear_fraction,
+        bond_kind: &s.bonds.kind,
+        strength: BondStrength::of_table(&s.table),
+        links: &s.links,
+        beta: s.table.moment_contribution,
+        dt_s: s.dt_s,
+        prefetch: true,
+    };
+    let st = PairState {
+        out: &mut out,
+        first: &mut first,
+        shear: &mut shear,
+        normal: &mut normal,
+        records: &mut recs,
+    };
+    let mut bits = Vec::new();
+    let (mut broken, mut friction_j) = (0, 0.0);
+    for mut ch in split_chunks(&s.links, st) {
+        let st = f(&s.particles, &inp, &mut ch);
+        bits.push(st.friction_j.to_bits());
+        bits.push(st.broken_bond_j.to_bits());
+        bits.extend(st.broken.iter().map(|&b| b as u64));
+        broken += st.broken.len();
+        friction_j += st.friction_j;
+    }
+    let v3 = |v: Vec3| [v.x, v.y, v.z].map(f64::to_bits);
+    for o in &out {
+        bits.extend(v3(o.force_n).into_iter().chain(v3(o.torque_second)));
+    }
+    for (v, n) in shear.iter().zip(&normal) {
+        bits.extend(v3(*v).into_iter().chain([n.to_bits()]));
+    }
+    for fi in &first {
+        bits.extend(v3(fi[0]).into_iter().chain(v3(fi[1])));
+    }
+    for r in &recs {
+        bits.extend([r.normal_force_n, r.twist_moment_n_m].map(f64::to_bits));
+        bits.extend(
+            v3(r.shear_force_n)
+                .into_iter()
+                .chain(v3(r.bending_moment_n_m)),
+        );
+        bits.push(r.status as u64);
+    }
+    PassBits {
+        bits,
+        broken,
+        friction_j,
+    }
+}
+
+#[test]
+fn packet_and_scalar_kernels_give_the_same_bits() {
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        eprintln!("no AVX2 on this CPU: only the generic path exists");
+        return;
+    }
+    let mut p = ParticleSet::default();
+    let mut rng = crate::solver::test_rng::Lcg(7);
+    let mut rnd = || rng.next() - 0.5;
+    let n = 14;
+    let mut bonds = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                // Touching along x and y, 0.03 mm apart (bonded, open) along z.
+                let x = Vec3::new(i as f64 * 1.95e-3, j as f64 * 1.95e-3, k as f64 * 2.03e-3);
+                p.push(
+                    x + Vec3::new(rnd(), rnd(), rnd()) * 4e-5,
+                    1e-3,
+                    2600.0,
+                    Phase::Rock,
+                    293.15,
+                );
+                let id = ((i * n + j) * n + k) as u32;
+                if k + 1 < n {
+                    bonds.push(BondRecord::new(id, id + 1));
+                }
+                if j + 1 < n {
+                    bonds.push(BondRecord::new(id, id + n as u32));
+                }
+            }
+        }
+    }
+    for v in p.velocity_m_per_s.iter_mut() {
+        *v = Vec3::new(rnd(), rnd(), rnd()) * 2.0;
+    }
+    let mut m = MaterialParams::default();
+    m.rock_rock.bond_tensile_strength_mpa = 5.0;
+    let cfg = SolverConfig::for_particles(&p);
+    let mut s = Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap();
+    assert!(s.links.chunk_particle.len() > 3, "several chunks");
+    // Compare one pass of both kernels at several points of a run in
+    // which bonds break, contacts slide and bonded pairs open.
+    let (mut broken, mut sliding, mut open_bonds) = (0, 0, 0);
+    for _ in 0..8 {
+        for _ in 0..15 {
+            s.step().unwrap();
+        }
+        // The scalar kernel reads the stored geometry, the packet kernel
+        // derives it from [R̄, k̄_n]: this compares those too.
+        let generic = run_all(&s, chunk_body);
+        let packet = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
+        assert!(generic.bits == packet.bits, "the kernels differ");
+        broken += generic.broken;
+        sliding += (generic.friction_j > 0.0) as usize;
+        open_bonds += s
+            .bonds
+            .records
+            .iter()
+            .filter(|r| r.status == BondStatus::Intact)
+            .filter(|r| {
+                let [i, j] = r.ends.map(|e| e as usize);
+                let p = &s.particles;
+                (p.position_m[j] - p.position_m[i]).norm() > p.radius_m[i] + p.radius_m[j]
+            })
+            .count();
+    }
+    eprintln!("compared passes: {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs");
+    assert!(
+        broken > 0 && sliding > 0 && open_bonds > 0,
+        "the state exercises every branch"
+    );
+}

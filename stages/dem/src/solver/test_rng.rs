@@ -1,0 +1,16 @@
+//! Deterministic numbers for tests: a 64-bit linear congruential generator
+//! (Knuth's MMIX constants), the top 53 bits as a uniform f64 in [0, 1).
+
+/// The generator; the state is the seed.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next number in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
