@@ -276,15 +276,59 @@ impl PairSlots<'_> {
     }
 }
 
+/// The chunk's pairs (chunk-local indices, in pair order) that carry or
+/// drop something this step: an intact bond, touching, or holding a force
+/// or shear spring from the last step (or, with a bond record, a bond
+/// output). The others would leave every value as it is
+/// ([`PairSlots::idle`] on a zero state), so the packets skip them.
+///
+/// The touching test has the packet's operations, so a pair is skipped only
+/// where the packet would find it not touching.
+#[inline(always)]
+fn live_pairs(
+    kin: &Kin,
+    ends: &[[u32; 2]],
+    bond_of: &[u32],
+    recs: &[BondRecord],
+    b0: usize,
+    st: &PairSlots,
+    hint: bool,
+) -> Vec<u32> {
+    let mut live = Vec::with_capacity(ends.len());
+    for (k, (e, &b)) in ends.iter().zip(bond_of).enumerate() {
+        if hint {
+            if let Some(a) = ends.get(k + SECOND_AHEAD) {
+                prefetch(&kin.x[a[1] as usize]);
+            }
+        }
+        let has_record = b != NO_BOND;
+        let keep = (has_record && recs[b as usize - b0].status == BondStatus::Intact)
+            || {
+                let (i, j) = (e[0] as usize, e[1] as usize);
+                let d2 = (kin.x[j] - kin.x[i]).norm2();
+                let rr = kin.r[i] + kin.r[j];
+                d2 < rr * rr && d2 != 0.0
+            }
+            || st.normal[k] != 0.0
+            || st.shear[k] != Vec3::ZERO
+            || (has_record && st.out[k].force_n != Vec3::ZERO);
+        if keep {
+            live.push(k as u32);
+        }
+    }
+    live
+}
+
 /// How many pairs ahead the packet kernel prefetches the second particles'
 /// kinematics (scattered by the spatial order, unlike the first particles).
 const SECOND_AHEAD: usize = 16;
 
-/// Hint the second particles' kinematics of the four pairs from `k` (chunk-local).
+/// Hint the second particles' kinematics of the four live pairs from
+/// `live[at]` (chunk-local indices).
 #[inline(always)]
-fn prefetch_second_kinematics(kin: &Kin, pairs: &[[u32; 2]], k: usize) {
-    for e in pairs.iter().skip(k).take(LANES) {
-        let j = e[1] as usize;
+fn prefetch_second_kinematics(kin: &Kin, pairs: &[[u32; 2]], live: &[u32], at: usize) {
+    for &k in live.iter().skip(at).take(LANES) {
+        let j = pairs[k as usize][1] as usize;
         prefetch(&kin.x[j]);
         prefetch(&kin.v[j]);
         prefetch(&kin.w[j]);
@@ -323,13 +367,14 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     ];
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
+    let live = live_pairs(&kin, pairs, bond_of, ch.recs, b0, &st, inp.prefetch);
     let mut base = 0;
-    while base < np {
-        let valid = (np - base).min(LANES);
+    while base < live.len() {
+        let valid = (live.len() - base).min(LANES);
         if inp.prefetch {
-            prefetch_second_kinematics(&kin, pairs, base + SECOND_AHEAD);
+            prefetch_second_kinematics(&kin, pairs, &live, base + SECOND_AHEAD);
         }
-        let ks: [usize; LANES] = each(|l| base + l.min(valid - 1));
+        let ks: [usize; LANES] = each(|l| live[base + l.min(valid - 1)] as usize);
         let ends = each(|l| pairs[ks[l]]);
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));
         let bl = each(|l| bond_of[ks[l]]);

@@ -120,7 +120,7 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
     assert!(s.links.chunk_particle.len() > 3, "several chunks");
     // Compare one pass of both kernels at several points of a run in
     // which bonds break, contacts slide and bonded pairs open.
-    let (mut broken, mut sliding, mut open_bonds) = (0, 0, 0);
+    let (mut broken, mut sliding, mut open_bonds, mut skipped) = (0, 0, 0, 0);
     for _ in 0..8 {
         for _ in 0..15 {
             s.step().unwrap();
@@ -143,10 +143,26 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
                 (p.position_m[j] - p.position_m[i]).norm() > p.radius_m[i] + p.radius_m[j]
             })
             .count();
+        // Pairs the packet kernel skips: apart, no intact bond, nothing held.
+        let c = &s.contacts;
+        skipped += (0..c.pairs.len())
+            .filter(|&k| {
+                let [i, j] = c.pairs[k].map(|e| e as usize);
+                let p = &s.particles;
+                let b = s.links.bond_of[k];
+                let intact =
+                    b != NO_BOND && s.bonds.records[b as usize].status == BondStatus::Intact;
+                let apart =
+                    (p.position_m[j] - p.position_m[i]).norm() > p.radius_m[i] + p.radius_m[j];
+                apart && !intact && c.normal_n[k] == 0.0 && c.shear_n[k] == Vec3::ZERO
+            })
+            .count();
     }
-    eprintln!("compared passes: {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs");
+    eprintln!(
+        "compared passes: {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs, {skipped} skipped pairs"
+    );
     assert!(
-        broken > 0 && sliding > 0 && open_bonds > 0,
+        broken > 0 && sliding > 0 && open_bonds > 0 && skipped > 0,
         "the state exercises every branch"
     );
 }
