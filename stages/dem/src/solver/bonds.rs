@@ -36,6 +36,7 @@ pub enum BondStatus {
 
 /// The persistent state of one bond (what an artifact stores).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[repr(C)]
 pub struct BondRecord {
     /// The two particle indices, first < second.
     pub ends: [u32; 2],

@@ -322,6 +322,85 @@ impl Sub for V4 {
     }
 }
 
+/// One lane's four values (lane l of four [`F4`]s, from [`rows`]), for
+/// storing a packet's results pair by pair without going through memory.
+#[derive(Clone, Copy)]
+pub struct Row(__m256d);
+
+/// The rows of four lane vectors: row l holds lane l of `a`, `b`, `c`, `d`
+/// (a 4×4 transpose: moves only, the bits are kept).
+#[inline(always)]
+pub fn rows(a: F4, b: F4, c: F4, d: F4) -> [Row; 4] {
+    // SAFETY: see the module note.
+    unsafe {
+        let t0 = _mm256_unpacklo_pd(a.0, b.0); // a0 b0 a2 b2
+        let t1 = _mm256_unpackhi_pd(a.0, b.0); // a1 b1 a3 b3
+        let t2 = _mm256_unpacklo_pd(c.0, d.0); // c0 d0 c2 d2
+        let t3 = _mm256_unpackhi_pd(c.0, d.0); // c1 d1 c3 d3
+        [
+            Row(_mm256_permute2f128_pd::<0x20>(t0, t2)),
+            Row(_mm256_permute2f128_pd::<0x20>(t1, t3)),
+            Row(_mm256_permute2f128_pd::<0x31>(t0, t2)),
+            Row(_mm256_permute2f128_pd::<0x31>(t1, t3)),
+        ]
+    }
+}
+
+impl Row {
+    /// Store the four values at `p`.
+    ///
+    /// # Safety
+    /// `p` must be valid for writing four consecutive f64 (no alignment needed).
+    #[inline(always)]
+    pub unsafe fn store4(self, p: *mut f64) {
+        _mm256_storeu_pd(p, self.0)
+    }
+
+    /// Store the first two values at `p`, the third at `z`, the fourth at `w`.
+    ///
+    /// # Safety
+    /// `p` must be valid for writing two consecutive f64, `z` and `w` for one.
+    #[inline(always)]
+    pub unsafe fn store2_1_1(self, p: *mut f64, z: *mut f64, w: *mut f64) {
+        let hi = _mm256_extractf128_pd::<1>(self.0);
+        _mm_storeu_pd(p, _mm256_castpd256_pd128(self.0));
+        _mm_store_sd(z, hi);
+        _mm_storeh_pd(w, hi);
+    }
+
+    /// The four values (for tests).
+    #[cfg(test)]
+    pub fn to_array(self) -> [f64; 4] {
+        F4(self.0).to_array()
+    }
+}
+
+/// Lane l of `a` and `b` as a pair, for each lane, to store with
+/// [`store_pair`].
+#[inline(always)]
+pub fn pairs(a: F4, b: F4) -> [__m128d; 4] {
+    // SAFETY: see the module note.
+    unsafe {
+        let lo = _mm256_unpacklo_pd(a.0, b.0); // a0 b0 a2 b2
+        let hi = _mm256_unpackhi_pd(a.0, b.0); // a1 b1 a3 b3
+        [
+            _mm256_castpd256_pd128(lo),
+            _mm256_castpd256_pd128(hi),
+            _mm256_extractf128_pd::<1>(lo),
+            _mm256_extractf128_pd::<1>(hi),
+        ]
+    }
+}
+
+/// Store a pair from [`pairs`] at `p`.
+///
+/// # Safety
+/// `p` must be valid for writing two consecutive f64 (no alignment needed).
+#[inline(always)]
+pub unsafe fn store_pair(p: *mut f64, v: __m128d) {
+    _mm_storeu_pd(p, v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -366,5 +445,40 @@ mod tests {
         assert_eq!(nan.ne(z).bits(), 0b1001);
         assert_eq!(nan.eq(z).bits(), 0b0110);
         assert_eq!(nan.lt(z).bits() | nan.ge(z).bits(), 0b1110);
+    }
+
+    #[test]
+    fn rows_and_pairs_move_lanes_unchanged() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let v = |o: f64| F4::new([o, o + 1.0, o + 2.0, -0.0 * o - 0.0]);
+        let (a, b, c, d) = (
+            v(10.0),
+            v(20.0),
+            v(30.0),
+            F4::new([f64::NAN, 1e-310, -1.0, 4.0]),
+        );
+        let r = rows(a, b, c, d);
+        for l in 0..4 {
+            let got = r[l].to_array();
+            let want = [a.lane(l), b.lane(l), c.lane(l), d.lane(l)];
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "row {l}");
+            let mut out = [0.0; 4];
+            let o = out.as_mut_ptr();
+            // SAFETY: `out` holds four f64.
+            unsafe { r[l].store2_1_1(o, o.add(2), o.add(3)) };
+            assert_eq!(out.map(f64::to_bits), want.map(f64::to_bits));
+        }
+        let p = pairs(a, d);
+        for (l, &pl) in p.iter().enumerate() {
+            let mut out = [0.0; 2];
+            // SAFETY: `out` holds two f64.
+            unsafe { store_pair(out.as_mut_ptr(), pl) };
+            assert_eq!(
+                out.map(f64::to_bits),
+                [a.lane(l), d.lane(l)].map(f64::to_bits)
+            );
+        }
     }
 }

@@ -19,6 +19,8 @@ pub mod mass_scaling;
 pub mod measure;
 pub mod neighbours;
 #[cfg(target_arch = "x86_64")]
+mod packet_store;
+#[cfg(target_arch = "x86_64")]
 mod pair_packet;
 pub mod pairs;
 pub mod par;

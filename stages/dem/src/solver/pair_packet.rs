@@ -14,7 +14,8 @@
 
 use super::bonds::{break_energy, BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};
-use super::lanes::{F4, M4, V4};
+use super::lanes::{pairs as lane_pairs, rows, F4, M4, V4};
+use super::packet_store::{put_bond, put_contact, put_out};
 use super::pairs::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep, SideOut, NO_BOND};
 use super::prefetch::prefetch;
 use crate::particles::ParticleSet;
@@ -423,6 +424,39 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let cx = g.n.cross(f);
         let t_first = cx.scale(-g.li) - m;
         let t_second = cx.scale(-g.lj) + m;
+        // The common packet: four live pairs, no slip, no break, and the
+        // open ones (bonded, apart) held nothing: its results go out in
+        // rows, with the same values the lane loop below would store.
+        let plain = valid == LANES
+            && active.bits() == 0xF
+            && !ct.slide.any()
+            && bd.carries.bits() == intact.bits()
+            && (0..LANES).all(|l| {
+                touching.bits() >> l & 1 != 0
+                    || (st.normal[ks[l]] == 0.0 && st.shear[ks[l]] == Vec3::ZERO)
+            });
+        if plain {
+            let shear = touching.select3(ct.fs, V4::splat(Vec3::ZERO));
+            let contact = rows(shear.x, shear.y, shear.z, touching.select(ct.fn_, zero));
+            let out = rows(f.x, f.y, f.z, t_second.x);
+            let out_yz = lane_pairs(t_second.y, t_second.z);
+            let (fs, mb) = (bd.fs_new, bd.mb_new);
+            let force = rows(bd.fn_new, fs.x, fs.y, fs.z);
+            let moment = rows(bd.mt_new, mb.x, mb.y, mb.z);
+            let (f, t_first) = (f.to_lanes(), t_first.to_lanes());
+            for (l, &k) in ks.iter().enumerate() {
+                put_contact(&mut st.shear[k], &mut st.normal[k], contact[l]);
+                if intact_l[l] {
+                    put_bond(&mut ch.recs[bl[l] as usize - b0], force[l], moment[l]);
+                }
+                put_out(&mut st.out[k], out[l], out_yz[l]);
+                let fp = &mut first[ii[l] - pa];
+                fp[0] -= f[l];
+                fp[1] += t_first[l];
+            }
+            base += LANES;
+            continue;
+        }
         let (active, touching, slide) = (active.bits(), touching.bits(), ct.slide.bits());
         let (carries, tensile) = (bd.carries.bits(), bd.tensile.bits());
         let (fn_c, fs_c) = (ct.fn_.to_array(), ct.fs.to_lanes());

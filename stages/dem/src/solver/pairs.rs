@@ -27,6 +27,7 @@ use rayon::prelude::*;
 /// What a pair exerts on its second particle: force, N, and torque, N·m
 /// (the first particle gets −force and a torque summed in the pass).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
 pub struct SideOut {
     /// Force on the second particle (contact plus bond), N.
     pub force_n: Vec3,
