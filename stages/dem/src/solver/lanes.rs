@@ -60,8 +60,8 @@ impl F4 {
         a
     }
 
-    /// Lane `k`.
-    #[inline(always)]
+    /// Lane `k` (for tests).
+    #[cfg(test)]
     pub fn lane(self, k: usize) -> f64 {
         self.to_array()[k]
     }
@@ -251,8 +251,8 @@ impl V4 {
         }
     }
 
-    /// Lane `k` as a vector.
-    #[inline(always)]
+    /// Lane `k` as a vector (for tests).
+    #[cfg(test)]
     pub fn lane(&self, k: usize) -> Vec3 {
         Vec3::new(self.x.lane(k), self.y.lane(k), self.z.lane(k))
     }

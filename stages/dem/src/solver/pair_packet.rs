@@ -12,11 +12,13 @@
 //! packet kernel gives the scalar kernel's bits (a test in `pairs.rs` proves
 //! it on a state with sliding contacts, open contacts and breaking bonds).
 
-use super::bonds::{break_energy, BondRecord, BondStatus, BondStrength};
+use super::bonds::{BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};
 use super::lanes::{pairs as lane_pairs, rows, F4, M4, V4};
 use super::packet_store::{put_bond, put_contact, put_out};
-use super::pairs::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep, SideOut, NO_BOND};
+use super::pairs::{
+    one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut, NO_BOND,
+};
 use super::prefetch::prefetch;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -128,15 +130,10 @@ fn geo4(rb: F4, kn: F4, sf: F4) -> Geo4 {
 
 /// The bond results of four lanes (meaningful where a bond is intact).
 struct Bond4 {
-    fn_old: F4,
-    mt_old: F4,
-    fs_old: V4,
-    mb_old: V4,
     fn_new: F4,
     mt_new: F4,
     fs_new: V4,
     mb_new: V4,
-    tensile: M4,
     carries: M4,
     /// Bond force and moment on the second particle, N and N·m.
     force: V4,
@@ -181,7 +178,6 @@ fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching:
         lanes1(|l| coef[l][1]),
         lanes1(|l| coef[l][2]),
     );
-    let zero = F4::splat(0.0);
     let fn_ = kn * -g.gap;
     let f_rot = rotate_into_plane(shear, g.n);
     let trial = f_rot - g.vs.scale(ks * dt);
@@ -190,7 +186,7 @@ fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching:
     let slide = m2.gt(cap * cap).and(touching);
     let capped = if slide.any() {
         let m = m2.sqrt();
-        m.gt(zero)
+        m.gt(F4::splat(0.0))
             .select3(trial.scale(cap / m), V4::splat(Vec3::ZERO))
     } else {
         V4::splat(Vec3::ZERO)
@@ -241,15 +237,10 @@ fn bond4(
         .le(zero)
         .or((inv_area * inv_area * fs_new.norm2()).ge(b * b));
     Bond4 {
-        fn_old,
-        mt_old,
-        fs_old,
-        mb_old,
         fn_new,
         mt_new,
         fs_new,
         mb_new,
-        tensile,
         carries: intact.and(tensile.or(shear).not()),
         force: n.scale(-fn_new) + fs_new,
         moment: n.scale(mt_new) + mb_new,
@@ -424,12 +415,12 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let cx = g.n.cross(f);
         let t_first = cx.scale(-g.li) - m;
         let t_second = cx.scale(-g.lj) + m;
-        // The common packet: four live pairs, no slip, no break, and the
-        // open ones (bonded, apart) held nothing: its results go out in
-        // rows, with the same values the lane loop below would store.
+        // The common packet: four live pairs, no break, and the open ones
+        // (bonded, apart) held nothing: its results go out in rows, with
+        // the values the scalar law would store, and the slip losses are
+        // booked in pair order.
         let plain = valid == LANES
             && active.bits() == 0xF
-            && !ct.slide.any()
             && bd.carries.bits() == intact.bits()
             && (0..LANES).all(|l| {
                 touching.bits() >> l & 1 != 0
@@ -444,6 +435,20 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             let force = rows(bd.fn_new, fs.x, fs.y, fs.z);
             let moment = rows(bd.mt_new, mb.x, mb.y, mb.z);
             let (f, t_first) = (f.to_lanes(), t_first.to_lanes());
+            let slide = ct.slide.bits();
+            if slide != 0 {
+                let (f_rot, capped, trial) = (
+                    ct.f_rot.to_lanes(),
+                    ct.capped.to_lanes(),
+                    ct.trial.to_lanes(),
+                );
+                for l in (0..LANES).filter(|l| slide >> l & 1 != 0) {
+                    let ks_l = coef[l][1];
+                    if ks_l > 0.0 {
+                        acc.friction_j += slide_loss(f_rot[l], capped[l], trial[l], ks_l);
+                    }
+                }
+            }
             for (l, &k) in ks.iter().enumerate() {
                 put_contact(&mut st.shear[k], &mut st.normal[k], contact[l]);
                 if intact_l[l] {
@@ -457,57 +462,25 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             base += LANES;
             continue;
         }
-        let (active, touching, slide) = (active.bits(), touching.bits(), ct.slide.bits());
-        let (carries, tensile) = (bd.carries.bits(), bd.tensile.bits());
-        let (fn_c, fs_c) = (ct.fn_.to_array(), ct.fs.to_lanes());
-        let (fn_b, mt_b) = (bd.fn_new.to_array(), bd.mt_new.to_array());
-        let (fs_b, mb_b) = (bd.fs_new.to_lanes(), bd.mb_new.to_lanes());
-        let (f, t_first, t_second) = (f.to_lanes(), t_first.to_lanes(), t_second.to_lanes());
+        // Any other packet (a break, a contact that opens, fewer than four
+        // pairs): the scalar law pair by pair, which gives the lanes'
+        // bits (the kernels' test), so the packet's results are dropped.
         for (l, &k) in ks.iter().enumerate().take(valid) {
-            let on = |bits: u32| bits >> l & 1 != 0;
-            if !on(active) {
-                st.idle(&coef[l], bl[l], k, &mut acc);
-                continue;
-            }
-            if on(touching) {
-                let ks_l = coef[l][1];
-                if on(slide) && ks_l > 0.0 {
-                    acc.friction_j +=
-                        slide_loss(ct.f_rot.lane(l), ct.capped.lane(l), ct.trial.lane(l), ks_l);
-                }
-                st.shear[k] = fs_c[l];
-                st.normal[k] = fn_c[l];
-            } else {
-                let (shear, normal) = (&mut st.shear[k], &mut st.normal[k]);
-                contact_open(&coef[l], shear, normal, &mut acc.friction_j);
-            }
-            if intact_l[l] {
-                let b = bl[l];
-                let r = &mut ch.recs[b as usize - b0];
-                r.normal_force_n = fn_b[l];
-                r.shear_force_n = fs_b[l];
-                r.twist_moment_n_m = mt_b[l];
-                r.bending_moment_n_m = mb_b[l];
-                if !on(carries) {
-                    r.status = match on(tensile) {
-                        true => BondStatus::BrokenTensile,
-                        false => BondStatus::BrokenShear,
-                    };
-                    acc.broken_bond_j += break_energy(
-                        &inp.geometry[b as usize],
-                        [bd.fn_old.lane(l), bd.mt_old.lane(l), fn_b[l], mt_b[l]],
-                        [bd.fs_old.lane(l), bd.mb_old.lane(l), fs_b[l], mb_b[l]],
-                    );
-                    acc.broken.push(b);
-                }
-            }
-            st.out[k] = SideOut {
-                force_n: f[l],
-                torque_second: t_second[l],
+            let b = bl[l];
+            let bond = match intact_l[l] {
+                true => Some((&mut ch.recs[b as usize - b0], b)),
+                false => None,
             };
-            let fp = &mut first[ii[l] - pa];
-            fp[0] -= f[l];
-            fp[1] += t_first[l];
+            let pair = PairRef {
+                ends: ends[l],
+                coef: &coef[l],
+            };
+            let slots = (&mut st.out[k], &mut st.shear[k], &mut st.normal[k]);
+            if let Some((fk, tk)) = one_pair(&kin, inp, pair, bond, b != NO_BOND, slots, &mut acc) {
+                let fp = &mut first[ii[l] - pa];
+                fp[0] -= fk;
+                fp[1] += tk;
+            }
         }
         base += LANES;
     }

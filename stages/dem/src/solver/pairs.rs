@@ -447,9 +447,7 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
                 pair,
                 bond,
                 has_record,
-                &mut out[kl],
-                &mut shear[kl],
-                &mut normal[kl],
+                (&mut out[kl], &mut shear[kl], &mut normal[kl]),
                 &mut acc,
             ) {
                 f -= fk;
@@ -463,9 +461,9 @@ fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
 
 /// The constant inputs of one pair.
 #[derive(Clone, Copy)]
-struct PairRef<'a> {
-    ends: [u32; 2],
-    coef: &'a [f64; 3],
+pub(super) struct PairRef<'a> {
+    pub ends: [u32; 2],
+    pub coef: &'a [f64; 3],
 }
 
 /// Contact and (intact) bond of `pair`: writes the second-side output and
@@ -473,15 +471,13 @@ struct PairRef<'a> {
 /// (None when the pair carries nothing).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn one_pair(
+pub(super) fn one_pair(
     p: &Kin,
     inp: &PairInput,
     pair: PairRef,
     bond: Option<(&mut BondRecord, u32)>,
     has_record: bool,
-    out: &mut SideOut,
-    shear: &mut Vec3,
-    fnorm: &mut f64,
+    (out, shear, fnorm): (&mut SideOut, &mut Vec3, &mut f64),
     acc: &mut PairStep,
 ) -> Option<(Vec3, Vec3)> {
     let [i, j] = pair.ends;
