@@ -251,12 +251,6 @@ impl V4 {
         }
     }
 
-    /// Lane `k` as a vector (for tests).
-    #[cfg(test)]
-    pub fn lane(&self, k: usize) -> Vec3 {
-        Vec3::new(self.x.lane(k), self.y.lane(k), self.z.lane(k))
-    }
-
     /// The lanes as vectors.
     #[inline(always)]
     pub fn to_lanes(self) -> [Vec3; 4] {
@@ -460,14 +454,14 @@ mod tests {
             F4::new([f64::NAN, 1e-310, -1.0, 4.0]),
         );
         let r = rows(a, b, c, d);
-        for l in 0..4 {
-            let got = r[l].to_array();
+        for (l, row) in r.iter().enumerate() {
+            let got = row.to_array();
             let want = [a.lane(l), b.lane(l), c.lane(l), d.lane(l)];
             assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "row {l}");
             let mut out = [0.0; 4];
             let o = out.as_mut_ptr();
             // SAFETY: `out` holds four f64.
-            unsafe { r[l].store2_1_1(o, o.add(2), o.add(3)) };
+            unsafe { row.store2_1_1(o, o.add(2), o.add(3)) };
             assert_eq!(out.map(f64::to_bits), want.map(f64::to_bits));
         }
         let p = pairs(a, d);

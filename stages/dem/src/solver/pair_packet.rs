@@ -1,16 +1,20 @@
 //! The packet pair kernel: the fused pair pass of [`super::pairs`] on four
-//! consecutive pairs at a time ([`super::lanes`]), for CPUs with AVX2.
+//! pairs at a time ([`super::lanes`]), for CPUs with AVX2.
 //!
-//! Per packet: the four pairs' particle and pair state are loaded into lanes;
-//! the kinematics, the linear contact and the parallel bond are computed for
-//! all four lanes, the scalar laws' branches becoming masks and selects (the
-//! rare branches, the exact shear rotation and the friction cap, run only
-//! when some lane needs them); then a scalar pass in pair order writes each
-//! pair's state and output and adds the first-side sums, the friction loss
-//! and the broken bonds, exactly as [`super::pairs`]' scalar loop does.
-//! Every lane does the scalar IEEE operations in the scalar order, so the
-//! packet kernel gives the scalar kernel's bits (a test in `pairs.rs` proves
-//! it on a state with sliding contacts, open contacts and breaking bonds).
+//! Per chunk, a pre-pass lists the live pairs (an intact bond, touching, or
+//! holding a force from the last step); the others would change nothing and
+//! are skipped. Per packet of four live pairs: their particle and pair state
+//! are loaded into lanes; the kinematics, the linear contact and the
+//! parallel bond are computed for all four lanes, the scalar laws' branches
+//! becoming masks and selects (the rare branches, the exact shear rotation
+//! and the friction cap, run only when some lane needs them). A plain packet
+//! (no break, no contact opening with a force held) stores its results pair
+//! by pair in lane rows ([`super::packet_store`]), books the slip losses and
+//! adds the first-side sums in pair order. Any other packet is handed to the
+//! scalar law pair by pair. Every lane does the scalar IEEE operations in
+//! the scalar order, so the packet kernel gives the scalar kernel's bits (a
+//! test in `pairs.rs` proves it on a state with sliding contacts, open
+//! contacts, skipped pairs and breaking bonds).
 
 use super::bonds::{BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};

@@ -438,8 +438,10 @@ mod state_target_tests {
         p.state = Some("wet".into());
         let e = p.validate().unwrap_err();
         assert!(e.field == "state" && e.message.contains("dry"), "{e:?}");
-        let mut q = CalibrateParams::default();
-        q.state = Some("dry".into());
+        let q = CalibrateParams {
+            state: Some("dry".into()),
+            ..CalibrateParams::default()
+        };
         assert_eq!(q.validate().unwrap_err().field, "state");
         let mut bad = with_targets();
         bad.state = Some("dry".into());

@@ -89,13 +89,18 @@ pub fn pack(
         final_r.push(rad);
     }
     // Masses at the final radii; the reference radius grows with the expansion.
-    for i in 0..parts.len() {
-        let rho = match parts.phase[i] {
+    let each = parts
+        .phase
+        .iter()
+        .zip(&mut parts.mass_kg)
+        .zip(&mut parts.reference_radius_m);
+    for (((ph, mass), rref), &r) in each.zip(&final_r) {
+        let rho = match ph {
             Phase::Rock => m.rock.density_kg_m3,
             Phase::Water => m.water.density_kg_m3,
         };
-        parts.mass_kg[i] = rho * sphere_volume(final_r[i]);
-        parts.reference_radius_m[i] = final_r[i];
+        *mass = rho * sphere_volume(r);
+        *rref = r;
     }
     // Renumber in Z-order so that neighbours sit near in memory (the
     // expansion moves particles by about a radius, so the order stays local;
@@ -192,7 +197,7 @@ pub fn pack(
     } else {
         Vec::new()
     };
-    let times = s.times.clone();
+    let times = s.times;
     let time_s = s.time_s;
     let spec = finish(
         s,

@@ -124,7 +124,7 @@ pub fn transient(
         let centre_c = s.particles.temperature_k[centre] - ZERO_C_K;
         let diff = (centre_c - tc).abs();
         rep.max_difference_c = rep.max_difference_c.max(diff);
-        if k % every == 0 {
+        if k.is_multiple_of(every) {
             rep.time_s.push(t);
             rep.surface_c.push(tc);
             rep.centre_c.push(centre_c);

@@ -354,7 +354,7 @@ pub fn ucs(
         );
         obs.progress("dem.ucs", k, Some(est_steps), s.time_s);
         let every_snap = obs.snapshot_interval();
-        if every_snap > 0 && (c.time_s.len() as u64) % every_snap == 0 {
+        if every_snap > 0 && (c.time_s.len() as u64).is_multiple_of(every_snap) {
             crate::observer::offer_snapshot(obs, "dem.ucs", &s);
         }
         if eps >= params.max_axial_strain

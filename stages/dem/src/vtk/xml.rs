@@ -106,8 +106,8 @@ fn points(s: &mut String, xs: &[Vec3]) {
 /// One vertex cell per point.
 fn verts(s: &mut String, n: usize) {
     s.push_str("<Verts>\n");
-    array(s, "connectivity", 1, (0..n as i64).map(|i| i));
-    array(s, "offsets", 1, (1..=n as i64).map(|i| i));
+    array(s, "connectivity", 1, 0..n as i64);
+    array(s, "offsets", 1, 1..=n as i64);
     s.push_str("</Verts>\n");
 }
 
