@@ -21,7 +21,8 @@ use super::contacts::{contact_open, slide_loss, Kin};
 use super::lanes::{pairs as lane_pairs, rows, F4, M4, V4};
 use super::packet_store::{put_bond, put_contact, put_out};
 use super::pairs::{
-    one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut, NO_BOND,
+    holds_force, one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut,
+    NO_BOND,
 };
 use super::prefetch::prefetch;
 use crate::particles::ParticleSet;
@@ -265,7 +266,7 @@ impl PairSlots<'_> {
     fn idle(&mut self, coef: &[f64; 3], bond: u32, k: usize, acc: &mut PairStep) {
         let (out, shear, normal) = (&mut self.out[k], &mut self.shear[k], &mut self.normal[k]);
         let has_record = bond != NO_BOND;
-        if *normal != 0.0 || *shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO) {
+        if holds_force(*normal, *shear, out, has_record) {
             contact_open(coef, shear, normal, &mut acc.friction_j);
             *out = SideOut::default();
         }
@@ -305,9 +306,7 @@ fn live_pairs(
                 let rr = kin.r[i] + kin.r[j];
                 d2 < rr * rr && d2 != 0.0
             }
-            || st.normal[k] != 0.0
-            || st.shear[k] != Vec3::ZERO
-            || (has_record && st.out[k].force_n != Vec3::ZERO);
+            || holds_force(st.normal[k], st.shear[k], &st.out[k], has_record);
         if keep {
             live.push(k as u32);
         }

@@ -35,6 +35,15 @@ pub struct SideOut {
     pub torque_second: Vec3,
 }
 
+/// True when a pair that neither touches nor has an intact bond still holds
+/// something from the last step: a normal force, a shear spring, or (with a
+/// bond record) the bond's last output. Such a pair is opened; any other
+/// idle pair changes nothing (the packet kernel skips it).
+#[inline(always)]
+pub(super) fn holds_force(normal: f64, shear: Vec3, out: &SideOut, has_record: bool) -> bool {
+    normal != 0.0 || shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO)
+}
+
 /// "No bond" marker in [`PairLinks::bond_of`].
 pub const NO_BOND: u32 = u32::MAX;
 
@@ -491,7 +500,7 @@ pub(super) fn one_pair(
         // A pair without a bond record carries something only if it touched
         // in the last step; one with a (broken) record may still hold the
         // bond's last output (a status set from outside the pass).
-        if *fnorm != 0.0 || *shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO) {
+        if holds_force(*fnorm, *shear, out, has_record) {
             contact_open(coef, shear, fnorm, &mut acc.friction_j);
             *out = SideOut::default();
         }
