@@ -23,6 +23,27 @@ pub struct F4(__m256d);
 #[derive(Clone, Copy)]
 pub struct M4(__m256d);
 
+/// Four lane indices into a four-entry table held in an [`F4`] (see
+/// [`F4::lookup`]).
+#[derive(Clone, Copy)]
+pub struct Idx4(__m256i);
+
+impl Idx4 {
+    /// Lane l selects entry `k[l]`, which must be below 4.
+    #[inline(always)]
+    pub fn new(k: [u32; 4]) -> Idx4 {
+        debug_assert!(k.iter().all(|&k| k < 4));
+        // SAFETY: see the module note. Each 64-bit lane holds k; the
+        // permute below wants the 32-bit indices 2k (low) and 2k + 1 (high).
+        unsafe {
+            let k = _mm256_set_epi64x(k[3] as i64, k[2] as i64, k[1] as i64, k[0] as i64);
+            let lo = _mm256_add_epi64(k, k);
+            let hi = _mm256_slli_epi64::<32>(_mm256_add_epi64(lo, _mm256_set1_epi64x(1)));
+            Idx4(_mm256_or_si256(lo, hi))
+        }
+    }
+}
+
 impl std::fmt::Debug for F4 {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "F4({:?})", self.to_array())
@@ -42,6 +63,19 @@ impl F4 {
     pub fn new(a: [f64; 4]) -> F4 {
         // SAFETY: see the module note.
         F4(unsafe { _mm256_set_pd(a[3], a[2], a[1], a[0]) })
+    }
+
+    /// Lane l is entry `idx[l]` of the table `self` (its lanes 0 to 3): a
+    /// permute, so the entries' bits are kept.
+    #[inline(always)]
+    pub fn lookup(self, idx: Idx4) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe {
+            _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(
+                _mm256_castpd_si256(self.0),
+                idx.0,
+            ))
+        })
     }
 
     /// All lanes `x`.
@@ -362,6 +396,17 @@ impl Row {
         _mm_storeh_pd(w, hi);
     }
 
+    /// Add the four values to the four f64 at `p`, in place (one IEEE add
+    /// each).
+    ///
+    /// # Safety
+    /// `p` must be valid for reading and writing four consecutive f64 (no
+    /// alignment needed).
+    #[inline(always)]
+    pub unsafe fn add_into4(self, p: *mut f64) {
+        _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), self.0))
+    }
+
     /// The four values (for tests).
     #[cfg(test)]
     pub fn to_array(self) -> [f64; 4] {
@@ -393,6 +438,16 @@ pub fn pairs(a: F4, b: F4) -> [__m128d; 4] {
 #[inline(always)]
 pub unsafe fn store_pair(p: *mut f64, v: __m128d) {
     _mm_storeu_pd(p, v)
+}
+
+/// Add a pair from [`pairs`] to the two f64 at `p`, in place.
+///
+/// # Safety
+/// `p` must be valid for reading and writing two consecutive f64 (no
+/// alignment needed).
+#[inline(always)]
+pub unsafe fn add_pair_into(p: *mut f64, v: __m128d) {
+    _mm_storeu_pd(p, _mm_add_pd(_mm_loadu_pd(p), v))
 }
 
 #[cfg(test)]
@@ -439,6 +494,20 @@ mod tests {
         assert_eq!(nan.ne(z).bits(), 0b1001);
         assert_eq!(nan.eq(z).bits(), 0b0110);
         assert_eq!(nan.lt(z).bits() | nan.ge(z).bits(), 0b1110);
+    }
+
+    #[test]
+    fn lookup_moves_table_entries_unchanged() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let table = [f64::MAX, -0.0, f64::NAN, 1e-310];
+        let t = F4::new(table);
+        for code in 0..256u32 {
+            let k = [0, 2, 4, 6].map(|s| code >> s & 3);
+            let got = t.lookup(Idx4::new(k)).to_array().map(f64::to_bits);
+            assert_eq!(got, k.map(|k| table[k as usize].to_bits()), "indices {k:?}");
+        }
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //! kernel; the layouts these stores rely on are checked at compile time.
 
 use super::bonds::BondRecord;
-use super::lanes::{store_pair, Row};
+use super::lanes::{add_pair_into, store_pair, Row};
 use super::pairs::SideOut;
 use crate::vec3::Vec3;
 use std::arch::x86_64::__m128d;
@@ -22,6 +22,7 @@ const _: () = {
     assert!(offset_of!(SideOut, force_n) == 0);
     assert!(offset_of!(SideOut, torque_second) == 24);
     assert!(size_of::<SideOut>() == 48 && size_of::<Vec3>() == 24);
+    assert!(size_of::<[Vec3; 2]>() == 48);
 };
 
 /// Store a bond's state: `a` = [F̄_n, F̄_s.x, F̄_s.y, F̄_s.z] and
@@ -53,5 +54,19 @@ pub fn put_out(o: &mut SideOut, row: Row, yz: __m128d) {
     unsafe {
         row.store4(p);
         store_pair(p.add(4), yz);
+    }
+}
+
+/// Add a pair's first-side share to a particle's sums `[force, torque]`:
+/// `row` = [−F.x, −F.y, −F.z, T.x], `yz` = [T.y, T.z]. Adding −F is
+/// subtracting F (IEEE x − y is x + (−y)), so the sums have the bits of
+/// `sums[0] -= F; sums[1] += T`.
+#[inline(always)]
+pub fn add_first(sums: &mut [Vec3; 2], row: Row, yz: __m128d) {
+    let p = (sums as *mut [Vec3; 2]).cast::<f64>();
+    // SAFETY: four then two f64 inside `*sums` (six consecutive f64, checked above).
+    unsafe {
+        row.add_into4(p);
+        add_pair_into(p.add(4), yz);
     }
 }

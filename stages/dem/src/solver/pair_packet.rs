@@ -18,8 +18,8 @@
 
 use super::bonds::{BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};
-use super::lanes::{pairs as lane_pairs, rows, F4, M4, V4};
-use super::packet_store::{put_bond, put_contact, put_out};
+use super::lanes::{pairs as lane_pairs, rows, Idx4, F4, M4, V4};
+use super::packet_store::{add_first, put_bond, put_contact, put_out};
 use super::pairs::{
     holds_force, one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut,
     NO_BOND,
@@ -87,14 +87,11 @@ struct Geometry4 {
 struct Contact4 {
     /// Normal force, N.
     fn_: F4,
-    /// Shear force rotated into the new plane, N.
-    f_rot: V4,
-    /// Trial shear force, N.
-    trial: V4,
-    /// Capped shear force (lanes that slide), N.
-    capped: V4,
     /// Lanes that slide (touching only).
     slide: M4,
+    /// Slip loss of each sliding lane, J ([`slide_loss`]; computed here, so
+    /// the rotated, trial and capped forces need not live on).
+    loss: [f64; LANES],
     /// Final shear force, N.
     fs: V4,
 }
@@ -131,6 +128,13 @@ fn geo4(rb: F4, kn: F4, sf: F4) -> Geo4 {
         r_over_i: rb / inertia,
         r_over_j: rb / polar,
     }
+}
+
+/// The bond strengths of four lanes ([`BondStrength`]'s fields).
+struct Strength4 {
+    tensile: F4,
+    cohesion: F4,
+    tan_phi: F4,
 }
 
 /// The bond results of four lanes (meaningful where a bond is intact).
@@ -177,31 +181,37 @@ fn geometry4(p: &Kin, ii: [usize; LANES], jj: [usize; LANES], d: V4, d2: F4) -> 
 
 /// [`super::contacts::contact_part`] on four lanes (results used where touching).
 #[inline(always)]
-fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching: M4) -> Contact4 {
-    let (kn, ks, mu) = (
-        lanes1(|l| coef[l][0]),
-        lanes1(|l| coef[l][1]),
-        lanes1(|l| coef[l][2]),
-    );
+fn contact4(
+    g: &Geometry4,
+    (kn, ks, mu): (F4, F4, F4),
+    shear: V4,
+    dt: F4,
+    touching: M4,
+) -> Contact4 {
     let fn_ = kn * -g.gap;
     let f_rot = rotate_into_plane(shear, g.n);
     let trial = f_rot - g.vs.scale(ks * dt);
     let cap = mu * fn_;
     let m2 = trial.norm2();
     let slide = m2.gt(cap * cap).and(touching);
-    let capped = if slide.any() {
-        let m = m2.sqrt();
-        m.gt(F4::splat(0.0))
-            .select3(trial.scale(cap / m), V4::splat(Vec3::ZERO))
-    } else {
-        V4::splat(Vec3::ZERO)
-    };
+    if !slide.any() {
+        return Contact4 {
+            fn_,
+            slide,
+            loss: [0.0; LANES],
+            fs: trial,
+        };
+    }
+    let m = m2.sqrt();
+    let capped = m
+        .gt(F4::splat(0.0))
+        .select3(trial.scale(cap / m), V4::splat(Vec3::ZERO));
+    let (f_rot_l, capped_l, trial_l) = (f_rot.to_lanes(), capped.to_lanes(), trial.to_lanes());
+    let ks = ks.to_array();
     Contact4 {
         fn_,
-        f_rot,
-        trial,
-        capped,
         slide,
+        loss: each(|l| slide_loss(f_rot_l[l], capped_l[l], trial_l[l], ks[l])),
         fs: slide.select3(capped, trial),
     }
 }
@@ -212,7 +222,7 @@ fn contact4(g: &Geometry4, coef: [[f64; 3]; LANES], shear: V4, dt: F4, touching:
 fn bond4(
     g: &Geometry4,
     rec: [&BondRecord; LANES],
-    (geo, strength): (&Geo4, [&BondStrength; LANES]),
+    (geo, strength): (&Geo4, Strength4),
     dth: V4,
     beta: F4,
     dt: F4,
@@ -232,12 +242,10 @@ fn bond4(
     let mb_new = mb_old - dth_s.scale(geo.kn_inertia);
     let inv_area = geo.inv_area;
     let sigma_n = fn_new * inv_area;
-    let a = lanes1(|l| strength[l].tensile_pa) - sigma_n;
+    let a = strength.tensile - sigma_n;
     let bm = beta * geo.r_over_i;
     let tensile = a.le(zero).or((bm * bm * mb_new.norm2()).ge(a * a));
-    let b = lanes1(|l| strength[l].cohesion_pa)
-        - sigma_n * lanes1(|l| strength[l].tan_phi)
-        - beta * mt_new.abs() * geo.r_over_j;
+    let b = strength.cohesion - sigma_n * strength.tan_phi - beta * mt_new.abs() * geo.r_over_j;
     let shear = b
         .le(zero)
         .or((inv_area * inv_area * fs_new.norm2()).ge(b * b));
@@ -360,6 +368,18 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         inp.strength[2],
         BondStrength::UNLIMITED,
     ];
+    // The same as tables a lane picks from by its kind ([`F4::lookup`]),
+    // and the contact's k_s/k_n and μ by pair type (fourth entry unused).
+    let table = |f: fn(&BondStrength) -> f64| F4::new(strengths.each_ref().map(f));
+    let (tensile_t, cohesion_t, tan_phi_t) = (
+        table(|s| s.tensile_pa),
+        table(|s| s.cohesion_pa),
+        table(|s| s.tan_phi),
+    );
+    let bond_sf_t = F4::new(shear_fraction);
+    let fac = coefficients.factors;
+    let contact_sf_t = F4::new([fac[0][0], fac[1][0], fac[2][0], 0.0]);
+    let mu_t = F4::new([fac[0][1], fac[1][1], fac[2][1], 0.0]);
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
     let live = live_pairs(&kin, pairs, bond_of, ch.recs, b0, &st, inp.prefetch);
@@ -389,7 +409,11 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             continue;
         }
         let g = geometry4(&kin, ii, jj, d, d2);
-        let coef = each(|l| coefficients.get(ks[l]));
+        // [k_n, k_s, μ] as `Coefficients::get` makes them (k_s = k_n·(k_s/k_n)).
+        let pair_kind = Idx4::new(each(|l| coefficients.kind[ks[l]] as u32 & 3));
+        let kn = lanes1(|l| coefficients.kn[ks[l]]);
+        let ks_c = kn * contact_sf_t.lookup(pair_kind);
+        let coef = (kn, ks_c, mu_t.lookup(pair_kind));
         let ct = contact4(&g, coef, lanes3(|l| &st.shear[ks[l]]), dt, touching);
         let rec: [&BondRecord; LANES] = each(|l| match intact_l[l] {
             true => &ch.recs[bl[l] as usize - b0],
@@ -404,24 +428,24 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             true => inp.stiffness[bl[l] as usize],
             false => [1.0, 0.0],
         });
+        let kind = Idx4::new(each(|l| kind[l] as u32));
         let geo = geo4(
             lanes1(|l| stiff[l][0]),
             lanes1(|l| stiff[l][1]),
-            lanes1(|l| shear_fraction[kind[l]]),
+            bond_sf_t.lookup(kind),
         );
-        let strength: [&BondStrength; LANES] = each(|l| &strengths[kind[l]]);
+        let strength = Strength4 {
+            tensile: tensile_t.lookup(kind),
+            cohesion: cohesion_t.lookup(kind),
+            tan_phi: tan_phi_t.lookup(kind),
+        };
         let dth = (lanes3(|l| &kin.w[jj[l]]) - lanes3(|l| &kin.w[ii[l]])).scale(dt);
         let bd = bond4(&g, rec, (&geo, strength), dth, beta, dt, intact);
-        let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
-        let f = bd.carries.select3(f0 + bd.force, f0);
-        let m = bd.carries.select3(bd.moment, V4::splat(Vec3::ZERO));
-        let cx = g.n.cross(f);
-        let t_first = cx.scale(-g.li) - m;
-        let t_second = cx.scale(-g.lj) + m;
         // The common packet: four live pairs, no break, and the open ones
         // (bonded, apart) held nothing: its results go out in rows, with
         // the values the scalar law would store, and the slip losses are
-        // booked in pair order.
+        // booked in pair order. (Decided before the forces are assembled,
+        // so the bond state goes out first and need not live on.)
         let plain = valid == LANES
             && active.bits() == 0xF
             && bd.carries.bits() == intact.bits()
@@ -429,61 +453,67 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
                 touching.bits() >> l & 1 != 0
                     || (st.normal[ks[l]] == 0.0 && st.shear[ks[l]] == Vec3::ZERO)
             });
-        if plain {
-            let shear = touching.select3(ct.fs, V4::splat(Vec3::ZERO));
-            let contact = rows(shear.x, shear.y, shear.z, touching.select(ct.fn_, zero));
-            let out = rows(f.x, f.y, f.z, t_second.x);
-            let out_yz = lane_pairs(t_second.y, t_second.z);
-            let (fs, mb) = (bd.fs_new, bd.mb_new);
-            let force = rows(bd.fn_new, fs.x, fs.y, fs.z);
-            let moment = rows(bd.mt_new, mb.x, mb.y, mb.z);
-            let (f, t_first) = (f.to_lanes(), t_first.to_lanes());
-            let slide = ct.slide.bits();
-            if slide != 0 {
-                let (f_rot, capped, trial) = (
-                    ct.f_rot.to_lanes(),
-                    ct.capped.to_lanes(),
-                    ct.trial.to_lanes(),
-                );
-                for l in (0..LANES).filter(|l| slide >> l & 1 != 0) {
-                    let ks_l = coef[l][1];
-                    if ks_l > 0.0 {
-                        acc.friction_j += slide_loss(f_rot[l], capped[l], trial[l], ks_l);
-                    }
+        if !plain {
+            // Any other packet (a break, a contact that opens, fewer than
+            // four pairs): the scalar law pair by pair, which gives the
+            // lanes' bits (the kernels' test), so the packet's results are
+            // dropped.
+            for (l, &k) in ks.iter().enumerate().take(valid) {
+                let b = bl[l];
+                let bond = match intact_l[l] {
+                    true => Some((&mut ch.recs[b as usize - b0], b)),
+                    false => None,
+                };
+                let coef = coefficients.get(k);
+                let pair = PairRef {
+                    ends: ends[l],
+                    coef: &coef,
+                };
+                let slots = (&mut st.out[k], &mut st.shear[k], &mut st.normal[k]);
+                if let Some((fk, tk)) =
+                    one_pair(&kin, inp, pair, bond, b != NO_BOND, slots, &mut acc)
+                {
+                    let fp = &mut first[ii[l] - pa];
+                    fp[0] -= fk;
+                    fp[1] += tk;
                 }
-            }
-            for (l, &k) in ks.iter().enumerate() {
-                put_contact(&mut st.shear[k], &mut st.normal[k], contact[l]);
-                if intact_l[l] {
-                    put_bond(&mut ch.recs[bl[l] as usize - b0], force[l], moment[l]);
-                }
-                put_out(&mut st.out[k], out[l], out_yz[l]);
-                let fp = &mut first[ii[l] - pa];
-                fp[0] -= f[l];
-                fp[1] += t_first[l];
             }
             base += LANES;
             continue;
         }
-        // Any other packet (a break, a contact that opens, fewer than four
-        // pairs): the scalar law pair by pair, which gives the lanes'
-        // bits (the kernels' test), so the packet's results are dropped.
-        for (l, &k) in ks.iter().enumerate().take(valid) {
-            let b = bl[l];
-            let bond = match intact_l[l] {
-                true => Some((&mut ch.recs[b as usize - b0], b)),
-                false => None,
-            };
-            let pair = PairRef {
-                ends: ends[l],
-                coef: &coef[l],
-            };
-            let slots = (&mut st.out[k], &mut st.shear[k], &mut st.normal[k]);
-            if let Some((fk, tk)) = one_pair(&kin, inp, pair, bond, b != NO_BOND, slots, &mut acc) {
-                let fp = &mut first[ii[l] - pa];
-                fp[0] -= fk;
-                fp[1] += tk;
+        {
+            let (fs, mb) = (bd.fs_new, bd.mb_new);
+            let force = rows(bd.fn_new, fs.x, fs.y, fs.z);
+            let moment = rows(bd.mt_new, mb.x, mb.y, mb.z);
+            for l in (0..LANES).filter(|&l| intact_l[l]) {
+                put_bond(&mut ch.recs[bl[l] as usize - b0], force[l], moment[l]);
             }
+        }
+        let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
+        let f = bd.carries.select3(f0 + bd.force, f0);
+        let m = bd.carries.select3(bd.moment, V4::splat(Vec3::ZERO));
+        let cx = g.n.cross(f);
+        let t_first = cx.scale(-g.li) - m;
+        let t_second = cx.scale(-g.lj) + m;
+        let shear = touching.select3(ct.fs, V4::splat(Vec3::ZERO));
+        let contact = rows(shear.x, shear.y, shear.z, touching.select(ct.fn_, zero));
+        let out = rows(f.x, f.y, f.z, t_second.x);
+        let out_yz = lane_pairs(t_second.y, t_second.z);
+        let first_rows = rows(-f.x, -f.y, -f.z, t_first.x);
+        let first_yz = lane_pairs(t_first.y, t_first.z);
+        let slide = ct.slide.bits();
+        if slide != 0 {
+            let ks_c = ks_c.to_array();
+            for l in (0..LANES).filter(|l| slide >> l & 1 != 0) {
+                if ks_c[l] > 0.0 {
+                    acc.friction_j += ct.loss[l];
+                }
+            }
+        }
+        for (l, &k) in ks.iter().enumerate() {
+            put_contact(&mut st.shear[k], &mut st.normal[k], contact[l]);
+            put_out(&mut st.out[k], out[l], out_yz[l]);
+            add_first(&mut first[ii[l] - pa], first_rows[l], first_yz[l]);
         }
         base += LANES;
     }
