@@ -260,14 +260,51 @@ fn bond4(
     }
 }
 
-/// The chunk's per-pair state the write-back updates (chunk-local indices).
+/// The chunk's state the write-back updates (chunk-local indices): per
+/// pair, per bond record (from `b0`), per first particle (from `pa`).
 struct PairSlots<'a> {
     out: &'a mut [SideOut],
     shear: &'a mut [Vec3],
     normal: &'a mut [f64],
+    recs: &'a mut [BondRecord],
+    first: &'a mut [[Vec3; 2]],
+    pa: usize,
+    b0: usize,
 }
 
+/// Marks, in a live-pair entry ([`live_pairs`]), a pair with an intact bond.
+const INTACT: u32 = 1 << 31;
+
 impl PairSlots<'_> {
+    /// The scalar law on the live pair `entry` ([`one_pair`]), adding its
+    /// first-side share: for the pairs the packets do not take, with the
+    /// lanes' bits (the kernels' test).
+    #[inline(always)]
+    fn scalar_pair(
+        &mut self,
+        (kin, inp, cp): (&Kin, &PairInput, &ChunkPairs),
+        entry: u32,
+        acc: &mut PairStep,
+    ) {
+        let k = (entry & !INTACT) as usize;
+        let b = cp.bond_of[k];
+        let bond = match entry & INTACT != 0 {
+            true => Some((&mut self.recs[b as usize - self.b0], b)),
+            false => None,
+        };
+        let coef = cp.coefficients.get(k);
+        let pair = PairRef {
+            ends: cp.ends[k],
+            coef: &coef,
+        };
+        let slots = (&mut self.out[k], &mut self.shear[k], &mut self.normal[k]);
+        if let Some((fk, tk)) = one_pair(kin, inp, pair, bond, b != NO_BOND, slots, acc) {
+            let fp = &mut self.first[cp.ends[k][0] as usize - self.pa];
+            fp[0] -= fk;
+            fp[1] += tk;
+        }
+    }
+
     /// Pair `k` neither touches nor has an intact bond, and its bond index is
     /// `bond` ([`NO_BOND`] for none): as the scalar loop's early exit.
     #[inline(always)]
@@ -281,8 +318,8 @@ impl PairSlots<'_> {
     }
 }
 
-/// The chunk's pairs (chunk-local indices, in pair order) that carry or
-/// drop something this step: an intact bond, touching, or holding a force
+/// The chunk's pairs (chunk-local indices, in pair order, with [`INTACT`]
+/// set where the bond is intact) that carry or drop something this step: an intact bond, touching, or holding a force
 /// or shear spring from the last step (or, with a bond record, a bond
 /// output). The others would leave every value as it is
 /// ([`PairSlots::idle`] on a zero state), so the packets skip them.
@@ -299,6 +336,7 @@ fn live_pairs(
     st: &PairSlots,
     hint: bool,
 ) -> Vec<u32> {
+    assert!(ends.len() < INTACT as usize, "pair pass: chunk too large");
     let mut live = Vec::with_capacity(ends.len());
     for (k, (e, &b)) in ends.iter().zip(bond_of).enumerate() {
         if hint {
@@ -307,7 +345,8 @@ fn live_pairs(
             }
         }
         let has_record = b != NO_BOND;
-        let keep = (has_record && recs[b as usize - b0].status == BondStatus::Intact)
+        let intact = has_record && recs[b as usize - b0].status == BondStatus::Intact;
+        let keep = intact
             || {
                 let (i, j) = (e[0] as usize, e[1] as usize);
                 let d2 = (kin.x[j] - kin.x[i]).norm2();
@@ -316,7 +355,7 @@ fn live_pairs(
             }
             || holds_force(st.normal[k], st.shear[k], &st.out[k], has_record);
         if keep {
-            live.push(k as u32);
+            live.push(k as u32 | if intact { INTACT } else { 0 });
         }
     }
     live
@@ -330,8 +369,8 @@ const SECOND_AHEAD: usize = 16;
 /// `live[at]` (chunk-local indices).
 #[inline(always)]
 fn prefetch_second_kinematics(kin: &Kin, pairs: &[[u32; 2]], live: &[u32], at: usize) {
-    for &k in live.iter().skip(at).take(LANES) {
-        let j = pairs[k as usize][1] as usize;
+    for &e in live.iter().skip(at).take(LANES) {
+        let j = pairs[(e & !INTACT) as usize][1] as usize;
         prefetch(&kin.x[j]);
         prefetch(&kin.v[j]);
         prefetch(&kin.w[j]);
@@ -350,13 +389,17 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         bond_of,
     } = ChunkPairs::of(inp, k0, k1);
     let np = k1 - k0;
+    let cp = ChunkPairs::of(inp, k0, k1);
     let mut st = PairSlots {
         out: &mut ch.out[..np],
         shear: &mut ch.shear[..np],
         normal: &mut ch.normal[..np],
+        recs: &mut *ch.recs,
+        first: &mut ch.first[..pb - pa],
+        pa,
+        b0,
     };
-    let first = &mut ch.first[..pb - pa];
-    first.fill([Vec3::ZERO; 2]);
+    st.first.fill([Vec3::ZERO; 2]);
     let none_rec = BondRecord::new(0, 0);
     let sf = inp.shear_fraction;
     let shear_fraction = [sf[0], sf[1], sf[2], 0.0];
@@ -382,19 +425,18 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let mu_t = F4::new([fac[0][1], fac[1][1], fac[2][1], 0.0]);
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
-    let live = live_pairs(&kin, pairs, bond_of, ch.recs, b0, &st, inp.prefetch);
-    let mut base = 0;
-    while base < live.len() {
-        let valid = (live.len() - base).min(LANES);
+    let live = live_pairs(&kin, pairs, bond_of, st.recs, b0, &st, inp.prefetch);
+    let full = live.len() / LANES * LANES;
+    for base in (0..full).step_by(LANES) {
         if inp.prefetch {
             prefetch_second_kinematics(&kin, pairs, &live, base + SECOND_AHEAD);
         }
-        let ks: [usize; LANES] = each(|l| live[base + l.min(valid - 1)] as usize);
+        let entry: [u32; LANES] = each(|l| live[base + l]);
+        let ks = each(|l| (entry[l] & !INTACT) as usize);
         let ends = each(|l| pairs[ks[l]]);
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));
         let bl = each(|l| bond_of[ks[l]]);
-        let intact_l: [bool; LANES] =
-            each(|l| bl[l] != NO_BOND && ch.recs[bl[l] as usize - b0].status == BondStatus::Intact);
+        let intact_l = each(|l| entry[l] & INTACT != 0);
         let d = lanes3(|l| &kin.x[jj[l]]) - lanes3(|l| &kin.x[ii[l]]);
         let d2 = d.norm2();
         let rr = lanes1(|l| kin.r[ii[l]]) + lanes1(|l| kin.r[jj[l]]);
@@ -402,10 +444,9 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let intact = M4::from_bools(intact_l);
         let active = touching.or(intact);
         if !active.any() {
-            for (l, &k) in ks.iter().enumerate().take(valid) {
+            for (l, &k) in ks.iter().enumerate() {
                 st.idle(&coefficients.get(k), bl[l], k, &mut acc);
             }
-            base += LANES;
             continue;
         }
         let g = geometry4(&kin, ii, jj, d, d2);
@@ -416,7 +457,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let coef = (kn, ks_c, mu_t.lookup(pair_kind));
         let ct = contact4(&g, coef, lanes3(|l| &st.shear[ks[l]]), dt, touching);
         let rec: [&BondRecord; LANES] = each(|l| match intact_l[l] {
-            true => &ch.recs[bl[l] as usize - b0],
+            true => &st.recs[bl[l] as usize - b0],
             false => &none_rec,
         });
         // Pair type per lane; 3 (no limit, no stiffness) where no bond is intact.
@@ -446,39 +487,19 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         // the values the scalar law would store, and the slip losses are
         // booked in pair order. (Decided before the forces are assembled,
         // so the bond state goes out first and need not live on.)
-        let plain = valid == LANES
-            && active.bits() == 0xF
+        let plain = active.bits() == 0xF
             && bd.carries.bits() == intact.bits()
             && (0..LANES).all(|l| {
                 touching.bits() >> l & 1 != 0
                     || (st.normal[ks[l]] == 0.0 && st.shear[ks[l]] == Vec3::ZERO)
             });
         if !plain {
-            // Any other packet (a break, a contact that opens, fewer than
-            // four pairs): the scalar law pair by pair, which gives the
-            // lanes' bits (the kernels' test), so the packet's results are
-            // dropped.
-            for (l, &k) in ks.iter().enumerate().take(valid) {
-                let b = bl[l];
-                let bond = match intact_l[l] {
-                    true => Some((&mut ch.recs[b as usize - b0], b)),
-                    false => None,
-                };
-                let coef = coefficients.get(k);
-                let pair = PairRef {
-                    ends: ends[l],
-                    coef: &coef,
-                };
-                let slots = (&mut st.out[k], &mut st.shear[k], &mut st.normal[k]);
-                if let Some((fk, tk)) =
-                    one_pair(&kin, inp, pair, bond, b != NO_BOND, slots, &mut acc)
-                {
-                    let fp = &mut first[ii[l] - pa];
-                    fp[0] -= fk;
-                    fp[1] += tk;
-                }
+            // Any other packet (a break, a contact that opens): the scalar
+            // law pair by pair, which gives the lanes' bits (the kernels'
+            // test), so the packet's results are dropped.
+            for e in entry {
+                st.scalar_pair((&kin, inp, &cp), e, &mut acc);
             }
-            base += LANES;
             continue;
         }
         {
@@ -486,7 +507,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             let force = rows(bd.fn_new, fs.x, fs.y, fs.z);
             let moment = rows(bd.mt_new, mb.x, mb.y, mb.z);
             for l in (0..LANES).filter(|&l| intact_l[l]) {
-                put_bond(&mut ch.recs[bl[l] as usize - b0], force[l], moment[l]);
+                put_bond(&mut st.recs[bl[l] as usize - b0], force[l], moment[l]);
             }
         }
         let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
@@ -513,9 +534,12 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         for (l, &k) in ks.iter().enumerate() {
             put_contact(&mut st.shear[k], &mut st.normal[k], contact[l]);
             put_out(&mut st.out[k], out[l], out_yz[l]);
-            add_first(&mut first[ii[l] - pa], first_rows[l], first_yz[l]);
+            add_first(&mut st.first[ii[l] - pa], first_rows[l], first_yz[l]);
         }
-        base += LANES;
+    }
+    // The last live pairs (fewer than four): the scalar law.
+    for &e in &live[full..] {
+        st.scalar_pair((&kin, inp, &cp), e, &mut acc);
     }
     acc
 }
