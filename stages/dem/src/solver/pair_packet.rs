@@ -426,12 +426,13 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
     let live = live_pairs(&kin, pairs, bond_of, st.recs, b0, &st, inp.prefetch);
-    let full = live.len() / LANES * LANES;
-    for base in (0..full).step_by(LANES) {
+    let packets = live.chunks_exact(LANES);
+    let tail = packets.remainder();
+    for (q, packet) in packets.enumerate() {
         if inp.prefetch {
-            prefetch_second_kinematics(&kin, pairs, &live, base + SECOND_AHEAD);
+            prefetch_second_kinematics(&kin, pairs, &live, q * LANES + SECOND_AHEAD);
         }
-        let entry: [u32; LANES] = each(|l| live[base + l]);
+        let entry: [u32; LANES] = each(|l| packet[l]);
         let ks = each(|l| (entry[l] & !INTACT) as usize);
         let ends = each(|l| pairs[ks[l]]);
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));
@@ -538,7 +539,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         }
     }
     // The last live pairs (fewer than four): the scalar law.
-    for &e in &live[full..] {
+    for &e in tail {
         st.scalar_pair((&kin, inp, &cp), e, &mut acc);
     }
     acc
