@@ -7,7 +7,7 @@
 //! Local damping (Cundall; Potyondy & Cundall 2004 eq. 4): F_d = −α·|F|·sign(v)
 //! per component, α = 0.7 by default.
 
-use super::pairs::{PairLinks, SideOut};
+use super::pairs::{pair_kernel, PairKernel, PairLinks, SideOut};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 /// How many particles ahead the integrate pass prefetches the
 /// second-side outputs it will gather.
-const GATHER_AHEAD: usize = 8;
+pub(super) const GATHER_AHEAD: usize = 8;
 
 /// Sign with sign(0) = 0.
 #[inline]
@@ -90,20 +90,45 @@ pub struct IntegrateInput<'a> {
     pub prefetch: bool,
 }
 
+/// The read-only inputs of one step, cut to the particle count.
+pub(super) struct Shared<'a> {
+    pub inp: &'a IntegrateInput<'a>,
+    pub mass: &'a [f64],
+    pub rref: &'a [f64],
+    pub mfac: &'a [f64],
+    pub ext: &'a [Vec3],
+    pub firsts: &'a [[Vec3; 2]],
+    pub xref: Option<&'a [Vec3]>,
+}
+
+/// One chunk's particles from `base`: positions, velocities, angular
+/// velocities and the step's force out.
+pub(super) struct ChunkState<'a> {
+    pub base: usize,
+    pub x: &'a mut [Vec3],
+    pub v: &'a mut [Vec3],
+    pub w: &'a mut [Vec3],
+    pub f: &'a mut [Vec3],
+}
+
 /// Advance all particles by one step; the force of the step is also returned
 /// in `force`. The damping work of the step is −Σ (F_d·(v⁻+v⁺)/2 +
 /// M_d·(ω⁻+ω⁺)/2)·Δt (see [`super::dissipation`]), summed in fixed chunks.
+/// Where the CPU has AVX2 (and the scalar kernels are not forced, as for the
+/// pair pass), each particle is updated in one register a vector
+/// ([`super::integrate_avx2`]), with the same bits.
 pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) -> IntegrateFlags {
-    let (lo, hi) = inp.domain;
-    let dt = inp.dt_s;
-    let alpha = inp.damping;
     let n = p.len();
-    let mass = &p.mass_kg[..n];
-    let rref = &p.reference_radius_m[..n];
-    let mfac = &inp.mass_factor[..n];
-    let ext = &inp.ext_force[..n];
-    let firsts = &inp.pairs.2[..n];
-    let xref = (inp.verlet_ref.len() == n).then_some(inp.verlet_ref);
+    let sh = Shared {
+        inp,
+        mass: &p.mass_kg[..n],
+        rref: &p.reference_radius_m[..n],
+        mfac: &inp.mass_factor[..n],
+        ext: &inp.ext_force[..n],
+        firsts: &inp.pairs.2[..n],
+        xref: (inp.verlet_ref.len() == n).then_some(inp.verlet_ref),
+    };
+    let vector = pair_kernel() == PairKernel::PacketAvx2;
     let parts: Vec<IntegrateFlags> = p
         .position_m
         .par_chunks_mut(STEP_CHUNK)
@@ -111,53 +136,73 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
         .zip(p.angular_velocity_rad_per_s.par_chunks_mut(STEP_CHUNK))
         .zip(force.par_chunks_mut(STEP_CHUNK))
         .enumerate()
-        .map(|(c, (((xs, vs), ws), fs))| {
-            let mut acc = IntegrateFlags::default();
-            let base = c * STEP_CHUNK;
-            for (k, (((x, v), w), fout)) in xs
-                .iter_mut()
-                .zip(vs.iter_mut())
-                .zip(ws.iter_mut())
-                .zip(fs.iter_mut())
-                .enumerate()
+        .map(|(c, (((x, v), w), f))| {
+            let ch = ChunkState {
+                base: c * STEP_CHUNK,
+                x,
+                v,
+                w,
+                f,
+            };
+            #[cfg(target_arch = "x86_64")]
             {
-                let i = base + k;
-                let mut f = ext[i];
-                let mut t = Vec3::ZERO;
-                if inp.prefetch {
-                    inp.pairs.0.prefetch_second(inp.pairs.1, i + GATHER_AHEAD);
-                }
-                inp.pairs
-                    .0
-                    .gather(inp.pairs.1, &firsts[i], i, &mut f, &mut t);
-                *fout = f;
-                let m = mass[i] * mfac[i];
-                let inertia = 0.4 * m * rref[i] * rref[i];
-                let fd = damping(f, *v, alpha);
-                let td = damping(t, *w, alpha);
-                let (v0, w0) = (*v, *w);
-                *v += (f + fd) * (dt / m);
-                *w += (t + td) * (dt / inertia);
-                *x += *v * dt;
-                acc.damping_translational_j -= fd.dot(v0 + *v) * (0.5 * dt);
-                acc.damping_rotational_j -= td.dot(w0 + *w) * (0.5 * dt);
-                acc.not_finite |= !(x.is_finite() && v.is_finite() && w.is_finite());
-                acc.left_domain |= x.x < lo.x
-                    || x.y < lo.y
-                    || x.z < lo.z
-                    || x.x > hi.x
-                    || x.y > hi.y
-                    || x.z > hi.z;
-                if let Some(r) = xref {
-                    acc.moved2_m2 = acc.moved2_m2.max((*x - r[i]).norm2());
+                if vector {
+                    // SAFETY: the CPU has AVX2 (`pair_kernel` checked it).
+                    return unsafe { super::integrate_avx2::advance_chunk(&sh, ch) };
                 }
             }
-            acc
+            let _ = vector;
+            advance_scalar(&sh, ch)
         })
         .collect();
     parts
         .into_iter()
         .fold(IntegrateFlags::default(), IntegrateFlags::join)
+}
+
+/// Advance one chunk's particles (the scalar form).
+pub(super) fn advance_scalar(sh: &Shared, ch: ChunkState) -> IntegrateFlags {
+    let inp = sh.inp;
+    let (lo, hi) = inp.domain;
+    let dt = inp.dt_s;
+    let alpha = inp.damping;
+    let mut acc = IntegrateFlags::default();
+    let ChunkState { base, x, v, w, f } = ch;
+    for (k, (((x, v), w), fout)) in x
+        .iter_mut()
+        .zip(v.iter_mut())
+        .zip(w.iter_mut())
+        .zip(f.iter_mut())
+        .enumerate()
+    {
+        let i = base + k;
+        let mut f = sh.ext[i];
+        let mut t = Vec3::ZERO;
+        if inp.prefetch {
+            inp.pairs.0.prefetch_second(inp.pairs.1, i + GATHER_AHEAD);
+        }
+        inp.pairs
+            .0
+            .gather(inp.pairs.1, &sh.firsts[i], i, &mut f, &mut t);
+        *fout = f;
+        let m = sh.mass[i] * sh.mfac[i];
+        let inertia = 0.4 * m * sh.rref[i] * sh.rref[i];
+        let fd = damping(f, *v, alpha);
+        let td = damping(t, *w, alpha);
+        let (v0, w0) = (*v, *w);
+        *v += (f + fd) * (dt / m);
+        *w += (t + td) * (dt / inertia);
+        *x += *v * dt;
+        acc.damping_translational_j -= fd.dot(v0 + *v) * (0.5 * dt);
+        acc.damping_rotational_j -= td.dot(w0 + *w) * (0.5 * dt);
+        acc.not_finite |= !(x.is_finite() && v.is_finite() && w.is_finite());
+        acc.left_domain |=
+            x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z;
+        if let Some(r) = sh.xref {
+            acc.moved2_m2 = acc.moved2_m2.max((*x - r[i]).norm2());
+        }
+    }
+    acc
 }
 
 #[cfg(test)]

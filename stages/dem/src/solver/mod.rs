@@ -14,6 +14,8 @@ pub mod contacts;
 pub mod dissipation;
 pub mod integrate;
 #[cfg(target_arch = "x86_64")]
+mod integrate_avx2;
+#[cfg(target_arch = "x86_64")]
 mod lanes;
 pub mod mass_scaling;
 pub mod measure;

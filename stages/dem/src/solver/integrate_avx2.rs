@@ -1,0 +1,282 @@
+//! The integrate pass's particle update ([`super::integrate`]) with each
+//! vector in one 256-bit register (x, y, z in lanes 0–2, lane 3 zero), for
+//! CPUs with AVX2.
+//!
+//! Every lane does the scalar update's IEEE operation on its component, in
+//! the scalar order (the dot products summed x, then y, then z, as
+//! [`Vec3::dot`]), so the update gives the scalar bits (test below). A
+//! vector is loaded with a masked load (lane 3 is never read) and stored as
+//! two f64 then one.
+
+use super::integrate::{ChunkState, IntegrateFlags, Shared, GATHER_AHEAD};
+use crate::vec3::Vec3;
+use std::arch::x86_64::*;
+
+/// The lanes of a [`Vec3`] (0–2).
+#[inline(always)]
+fn mask3() -> __m256i {
+    // SAFETY: AVX is available wherever this is reached (the module note).
+    unsafe { _mm256_set_epi64x(0, -1, -1, -1) }
+}
+
+/// Load a vector (lane 3 zero).
+#[inline(always)]
+fn load(v: &Vec3) -> __m256d {
+    // SAFETY: a masked load reads lanes 0–2 only: the three f64 of `*v`
+    // (`Vec3` is repr(C)).
+    unsafe { _mm256_maskload_pd((v as *const Vec3).cast::<f64>(), mask3()) }
+}
+
+/// Store lanes 0–2 into `v`.
+#[inline(always)]
+fn store(v: &mut Vec3, r: __m256d) {
+    let p = (v as *mut Vec3).cast::<f64>();
+    // SAFETY: two then one f64 inside `*v` (repr(C)).
+    unsafe {
+        _mm_storeu_pd(p, _mm256_castpd256_pd128(r));
+        _mm_store_sd(p.add(2), _mm256_extractf128_pd::<1>(r));
+    }
+}
+
+/// Lanes 0–2 of `a·b` summed as [`Vec3::dot`]: (x + y) + z.
+#[inline(always)]
+fn dot(a: __m256d, b: __m256d) -> f64 {
+    // SAFETY: AVX is available (the module note).
+    unsafe {
+        let p = _mm256_mul_pd(a, b);
+        let lo = _mm256_castpd256_pd128(p);
+        let xy = _mm_add_sd(lo, _mm_unpackhi_pd(lo, lo));
+        _mm_cvtsd_f64(_mm_add_sd(xy, _mm256_extractf128_pd::<1>(p)))
+    }
+}
+
+/// [`super::integrate::damping`] lane by lane: −α·|f|·sign(v), sign(0) =
+/// sign(NaN) = +0 (1 − 0, 0 − 1 or 0 − 0).
+#[inline(always)]
+fn damping(f: __m256d, v: __m256d, neg_alpha: __m256d) -> __m256d {
+    // SAFETY: AVX is available (the module note).
+    unsafe {
+        let (zero, one) = (_mm256_setzero_pd(), _mm256_set1_pd(1.0));
+        let pos = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(v, zero), one);
+        let neg = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(v, zero), one);
+        let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), f);
+        _mm256_mul_pd(_mm256_mul_pd(neg_alpha, abs), _mm256_sub_pd(pos, neg))
+    }
+}
+
+/// Lanes 0–2 of `m` all set.
+#[inline(always)]
+fn all3(m: __m256d) -> bool {
+    // SAFETY: AVX is available (the module note).
+    unsafe { _mm256_movemask_pd(m) & 7 == 7 }
+}
+
+/// Some lane 0–2 of `m` set.
+#[inline(always)]
+fn any3(m: __m256d) -> bool {
+    // SAFETY: AVX is available (the module note).
+    unsafe { _mm256_movemask_pd(m) & 7 != 0 }
+}
+
+/// Advance one chunk's particles (the vector form of the scalar loop in
+/// [`super::integrate`]).
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn advance_chunk(sh: &Shared, ch: ChunkState) -> IntegrateFlags {
+    let inp = sh.inp;
+    let (lo, hi) = inp.domain;
+    let (lo, hi) = (load(&lo), load(&hi));
+    let dt = inp.dt_s;
+    let (dt_v, neg_alpha) = (_mm256_set1_pd(dt), _mm256_set1_pd(-inp.damping));
+    let inf = _mm256_set1_pd(f64::INFINITY);
+    let sign = _mm256_set1_pd(-0.0);
+    let finite = |r: __m256d| _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, r), inf);
+    let (links, outs) = (inp.pairs.0, inp.pairs.1);
+    let mut acc = IntegrateFlags::default();
+    let ChunkState { base, x, v, w, f } = ch;
+    for (k, (((x, v), w), fout)) in x
+        .iter_mut()
+        .zip(v.iter_mut())
+        .zip(w.iter_mut())
+        .zip(f.iter_mut())
+        .enumerate()
+    {
+        let i = base + k;
+        if inp.prefetch {
+            links.prefetch_second(outs, i + GATHER_AHEAD);
+        }
+        // The gather of `PairLinks::gather`: second-side outputs in pair
+        // order, then the first-side sums.
+        let mut fr = load(&sh.ext[i]);
+        let mut tr = _mm256_setzero_pd();
+        let s = &links.second[links.second_start[i] as usize..links.second_start[i + 1] as usize];
+        for &q in s {
+            let o = &outs[q as usize];
+            fr = _mm256_add_pd(fr, load(&o.force_n));
+            tr = _mm256_add_pd(tr, load(&o.torque_second));
+        }
+        let first = &sh.firsts[i];
+        fr = _mm256_add_pd(fr, load(&first[0]));
+        tr = _mm256_add_pd(tr, load(&first[1]));
+        store(fout, fr);
+        let m = sh.mass[i] * sh.mfac[i];
+        let inertia = 0.4 * m * sh.rref[i] * sh.rref[i];
+        let (v0, w0) = (load(v), load(w));
+        let fd = damping(fr, v0, neg_alpha);
+        let td = damping(tr, w0, neg_alpha);
+        let v1 = _mm256_add_pd(
+            v0,
+            _mm256_mul_pd(_mm256_add_pd(fr, fd), _mm256_set1_pd(dt / m)),
+        );
+        let w1 = _mm256_add_pd(
+            w0,
+            _mm256_mul_pd(_mm256_add_pd(tr, td), _mm256_set1_pd(dt / inertia)),
+        );
+        let x1 = _mm256_add_pd(load(x), _mm256_mul_pd(v1, dt_v));
+        store(v, v1);
+        store(w, w1);
+        store(x, x1);
+        acc.damping_translational_j -= dot(fd, _mm256_add_pd(v0, v1)) * (0.5 * dt);
+        acc.damping_rotational_j -= dot(td, _mm256_add_pd(w0, w1)) * (0.5 * dt);
+        acc.not_finite |= !all3(_mm256_and_pd(
+            _mm256_and_pd(finite(x1), finite(v1)),
+            finite(w1),
+        ));
+        acc.left_domain |= any3(_mm256_or_pd(
+            _mm256_cmp_pd::<_CMP_LT_OQ>(x1, lo),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(x1, hi),
+        ));
+        if let Some(r) = sh.xref {
+            let d = _mm256_sub_pd(x1, load(&r[i]));
+            acc.moved2_m2 = acc.moved2_m2.max(dot(d, d));
+        }
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::integrate::{advance_scalar, IntegrateInput};
+    use super::super::pairs::{PairLinks, SideOut};
+    use super::super::test_rng::Lcg;
+    use super::*;
+
+    /// A random vector; some components exactly +0 or −0 (the damping
+    /// sign's edge), some near ±f64::MAX when `wild` (sums overflow).
+    fn vec(rng: &mut Lcg, scale: f64, wild: bool) -> Vec3 {
+        let mut c = || {
+            let u = rng.next();
+            match (u * 10.0) as u32 {
+                0 => 0.0,
+                1 => -0.0,
+                2 if wild => f64::MAX * (4.0 * u - 0.9),
+                _ => scale * (rng.next() - 0.5),
+            }
+        };
+        Vec3::new(c(), c(), c())
+    }
+
+    /// Run the scalar and the vector update on the same random state;
+    /// return both results as bits.
+    fn both(seed: u64, wild: bool) -> [Vec<u64>; 2] {
+        let mut rng = Lcg(seed);
+        let n = 300;
+        let mut pairs = Vec::new();
+        for i in 0..n as u32 {
+            for _ in 0..4 {
+                let j = i + 1 + (rng.next() * 12.0) as u32;
+                if j < n as u32 {
+                    pairs.push([i, j]);
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let links = PairLinks::build(n, &pairs, &[]);
+        let outs: Vec<SideOut> = (0..pairs.len())
+            .map(|_| SideOut {
+                force_n: vec(&mut rng, 10.0, wild),
+                torque_second: vec(&mut rng, 1e-3, wild),
+            })
+            .collect();
+        let firsts: Vec<[Vec3; 2]> = (0..n)
+            .map(|_| [vec(&mut rng, 10.0, wild), vec(&mut rng, 1e-3, false)])
+            .collect();
+        let ext: Vec<Vec3> = (0..n).map(|_| vec(&mut rng, 1.0, false)).collect();
+        let mass: Vec<f64> = (0..n).map(|_| 1e-5 * (1.0 + rng.next())).collect();
+        let rref: Vec<f64> = (0..n).map(|_| 1e-3 * (0.5 + rng.next())).collect();
+        let mfac: Vec<f64> = (0..n).map(|_| 1.0 + 10.0 * rng.next()).collect();
+        let x0: Vec<Vec3> = (0..n).map(|_| vec(&mut rng, 0.05, false)).collect();
+        let v0: Vec<Vec3> = (0..n).map(|_| vec(&mut rng, 1.0, false)).collect();
+        let w0: Vec<Vec3> = (0..n).map(|_| vec(&mut rng, 100.0, false)).collect();
+        let xref: Vec<Vec3> = x0.iter().map(|x| *x + vec(&mut rng, 1e-4, false)).collect();
+        let inp = IntegrateInput {
+            pairs: (&links, &outs, &firsts),
+            ext_force: &ext,
+            dt_s: 1e-7,
+            damping: 0.7,
+            // Tight enough that some particles are outside.
+            domain: (Vec3::new(-0.02, -0.03, -0.03), Vec3::new(0.03, 0.02, 0.03)),
+            mass_factor: &mfac,
+            verlet_ref: &xref,
+            prefetch: true,
+        };
+        let sh = Shared {
+            inp: &inp,
+            mass: &mass,
+            rref: &rref,
+            mfac: &mfac,
+            ext: &ext,
+            firsts: &firsts,
+            xref: Some(&xref),
+        };
+        let run = |vector: bool| {
+            let (mut x, mut v, mut w) = (x0.clone(), v0.clone(), w0.clone());
+            let mut f = vec![Vec3::ZERO; n];
+            let ch = ChunkState {
+                base: 0,
+                x: &mut x,
+                v: &mut v,
+                w: &mut w,
+                f: &mut f,
+            };
+            let flags = match vector {
+                // SAFETY: AVX2 checked by the caller.
+                true => unsafe { advance_chunk(&sh, ch) },
+                false => advance_scalar(&sh, ch),
+            };
+            let mut bits = vec![
+                flags.damping_translational_j.to_bits(),
+                flags.damping_rotational_j.to_bits(),
+                flags.moved2_m2.to_bits(),
+                flags.not_finite as u64,
+                flags.left_domain as u64,
+            ];
+            for a in [&x, &v, &w, &f] {
+                bits.extend(a.iter().flat_map(|p| [p.x, p.y, p.z]).map(f64::to_bits));
+            }
+            bits
+        };
+        [run(false), run(true)]
+    }
+
+    #[test]
+    fn vector_update_has_the_scalar_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: only the scalar update runs");
+            return;
+        }
+        for seed in 1..6 {
+            let [s, v] = both(seed, false);
+            assert_eq!(s, v, "seed {seed}");
+            assert_eq!(s[4], 1, "some particle outside the domain (seed {seed})");
+        }
+        // Forces near f64::MAX: velocities overflow to ±inf or NaN, which
+        // both forms flag as not finite.
+        let [s, v] = both(9, true);
+        assert_eq!(s, v);
+        assert_eq!(s[3], 1, "overflow flagged as not finite");
+    }
+}
