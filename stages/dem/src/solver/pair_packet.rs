@@ -457,20 +457,27 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let ks_c = kn * contact_sf_t.lookup(pair_kind);
         let coef = (kn, ks_c, mu_t.lookup(pair_kind));
         let ct = contact4(&g, coef, lanes3(|l| &st.shear[ks[l]]), dt, touching);
-        let rec: [&BondRecord; LANES] = each(|l| match intact_l[l] {
-            true => &st.recs[bl[l] as usize - b0],
-            false => &none_rec,
-        });
-        // Pair type per lane; 3 (no limit, no stiffness) where no bond is intact.
-        let kind = each(|l| match intact_l[l] {
-            true => inp.bond_kind[bl[l] as usize] as usize & 3,
-            false => 3,
-        });
-        let stiff = each(|l| match intact_l[l] {
-            true => inp.stiffness[bl[l] as usize],
-            false => [1.0, 0.0],
-        });
-        let kind = Idx4::new(each(|l| kind[l] as u32));
+        // Each lane's bond record: its own where the bond is intact, else
+        // an intact lane's (its results are dropped: `carries` is masked
+        // with `intact`), so the loads need no branch a lane. A packet
+        // without an intact bond takes the empty record with no limit
+        // (pair type 3).
+        let intact_bits = intact.bits();
+        let (rec, kind, stiff) = if intact_bits != 0 {
+            let fill = bl[intact_bits.trailing_zeros() as usize] as usize;
+            let b = each(|l| if intact_l[l] { bl[l] as usize } else { fill });
+            (
+                each(|l| &st.recs[b[l] - b0]),
+                Idx4::new(each(|l| inp.bond_kind[b[l]] as u32 & 3)),
+                each(|l| inp.stiffness[b[l]]),
+            )
+        } else {
+            (
+                [&none_rec; LANES],
+                Idx4::new([3; LANES]),
+                [[1.0, 0.0]; LANES],
+            )
+        };
         let geo = geo4(
             lanes1(|l| stiff[l][0]),
             lanes1(|l| stiff[l][1]),
