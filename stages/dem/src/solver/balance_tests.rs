@@ -258,3 +258,75 @@ fn dissipation_is_bit_identical_at_1_2_and_4_threads() {
     assert_eq!(a, run(2));
     assert_eq!(a, run(4));
 }
+
+/// `Solver::force` (gathered on demand from the step's stored outputs): the
+/// pair forces cancel in pairs, so the particles' resultants sum to the
+/// walls' forces on them, and each resultant is the mass times the
+/// undamped acceleration of an undamped step.
+#[test]
+fn resultant_forces_sum_to_the_platen_forces() {
+    let r = 1e-3;
+    let (p, bonds) = jittered_block(5, r, 2.0 * r, 5);
+    let (mut zlo, mut zhi) = (f64::MAX, f64::MIN);
+    for (x, rad) in p.position_m.iter().zip(&p.radius_m) {
+        zlo = zlo.min(x.z - rad);
+        zhi = zhi.max(x.z + rad);
+    }
+    let plane = |z: f64, nz: f64| {
+        Wall::new(
+            WallShape::Plane {
+                point_m: Vec3::new(0.0, 0.0, z),
+                normal: Vec3::new(0.0, 0.0, nz),
+            },
+            9e9,
+        )
+    };
+    let mut cfg = SolverConfig::for_particles(&p);
+    cfg.damping = 0.0;
+    let mut s = Solver::new(
+        p,
+        bonds,
+        vec![plane(zlo, 1.0), plane(zhi, -1.0)],
+        MaterialParams::default(),
+        0.0,
+        cfg,
+    )
+    .unwrap();
+    assert!(
+        s.force().iter().all(|f| *f == Vec3::ZERO),
+        "zero before the first step"
+    );
+    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.2);
+    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.2);
+    for _ in 0..400 {
+        s.step().unwrap();
+    }
+    let f = s.force();
+    let sum = f.iter().fold(Vec3::ZERO, |a, b| a + *b);
+    let scale: f64 = f.iter().map(|v| v.norm()).sum();
+    let walls = s
+        .walls
+        .iter()
+        .fold(Vec3::ZERO, |a, w| a + w.force_on_wall_n);
+    assert!(
+        walls.norm() > 0.1 * scale / f.len() as f64,
+        "the platens push"
+    );
+    assert!(
+        (sum + walls).norm() < 1e-12 * scale,
+        "Σ F = {sum:?}, walls {walls:?}, Σ|F| = {scale:e}"
+    );
+    // One more undamped step: Δv = F·Δt/m with F the step's own force.
+    let v0 = s.particles.velocity_m_per_s.clone();
+    s.step().unwrap();
+    let f = s.force();
+    for i in 0..f.len() {
+        let m = s.particles.mass_kg[i] * s.mass_factor[i];
+        let dv = s.particles.velocity_m_per_s[i] - v0[i];
+        let want = f[i] * (s.dt_s / m);
+        assert!(
+            (dv - want).norm() <= 1e-12 * want.norm().max(1e-30) + 1e-18,
+            "particle {i}"
+        );
+    }
+}

@@ -102,22 +102,20 @@ pub(super) struct Shared<'a> {
 }
 
 /// One chunk's particles from `base`: positions, velocities, angular
-/// velocities and the step's force out.
+/// velocities.
 pub(super) struct ChunkState<'a> {
     pub base: usize,
     pub x: &'a mut [Vec3],
     pub v: &'a mut [Vec3],
     pub w: &'a mut [Vec3],
-    pub f: &'a mut [Vec3],
 }
 
-/// Advance all particles by one step; the force of the step is also returned
-/// in `force`. The damping work of the step is −Σ (F_d·(v⁻+v⁺)/2 +
+/// Advance all particles by one step. The damping work of the step is −Σ (F_d·(v⁻+v⁺)/2 +
 /// M_d·(ω⁻+ω⁺)/2)·Δt (see [`super::dissipation`]), summed in fixed chunks.
 /// Where the CPU has AVX2 (and the scalar kernels are not forced, as for the
 /// pair pass), each particle is updated in one register a vector
 /// ([`super::integrate_avx2`]), with the same bits.
-pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) -> IntegrateFlags {
+pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput) -> IntegrateFlags {
     let n = p.len();
     let sh = Shared {
         inp,
@@ -134,15 +132,13 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput, force: &mut [Vec3]) 
         .par_chunks_mut(STEP_CHUNK)
         .zip(p.velocity_m_per_s.par_chunks_mut(STEP_CHUNK))
         .zip(p.angular_velocity_rad_per_s.par_chunks_mut(STEP_CHUNK))
-        .zip(force.par_chunks_mut(STEP_CHUNK))
         .enumerate()
-        .map(|(c, (((x, v), w), f))| {
+        .map(|(c, ((x, v), w))| {
             let ch = ChunkState {
                 base: c * STEP_CHUNK,
                 x,
                 v,
                 w,
-                f,
             };
             #[cfg(target_arch = "x86_64")]
             {
@@ -167,14 +163,8 @@ pub(super) fn advance_scalar(sh: &Shared, ch: ChunkState) -> IntegrateFlags {
     let dt = inp.dt_s;
     let alpha = inp.damping;
     let mut acc = IntegrateFlags::default();
-    let ChunkState { base, x, v, w, f } = ch;
-    for (k, (((x, v), w), fout)) in x
-        .iter_mut()
-        .zip(v.iter_mut())
-        .zip(w.iter_mut())
-        .zip(f.iter_mut())
-        .enumerate()
-    {
+    let ChunkState { base, x, v, w } = ch;
+    for (k, ((x, v), w)) in x.iter_mut().zip(v.iter_mut()).zip(w.iter_mut()).enumerate() {
         let i = base + k;
         let mut f = sh.ext[i];
         let mut t = Vec3::ZERO;
@@ -184,7 +174,6 @@ pub(super) fn advance_scalar(sh: &Shared, ch: ChunkState) -> IntegrateFlags {
         inp.pairs
             .0
             .gather(inp.pairs.1, &sh.firsts[i], i, &mut f, &mut t);
-        *fout = f;
         let m = sh.mass[i] * sh.mfac[i];
         let inertia = 0.4 * m * sh.rref[i] * sh.rref[i];
         let fd = damping(f, *v, alpha);

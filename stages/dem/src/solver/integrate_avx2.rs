@@ -95,14 +95,8 @@ pub(super) unsafe fn advance_chunk(sh: &Shared, ch: ChunkState) -> IntegrateFlag
     let finite = |r: __m256d| _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, r), inf);
     let (links, outs) = (inp.pairs.0, inp.pairs.1);
     let mut acc = IntegrateFlags::default();
-    let ChunkState { base, x, v, w, f } = ch;
-    for (k, (((x, v), w), fout)) in x
-        .iter_mut()
-        .zip(v.iter_mut())
-        .zip(w.iter_mut())
-        .zip(f.iter_mut())
-        .enumerate()
-    {
+    let ChunkState { base, x, v, w } = ch;
+    for (k, ((x, v), w)) in x.iter_mut().zip(v.iter_mut()).zip(w.iter_mut()).enumerate() {
         let i = base + k;
         if inp.prefetch {
             links.prefetch_second(outs, i + GATHER_AHEAD);
@@ -120,7 +114,6 @@ pub(super) unsafe fn advance_chunk(sh: &Shared, ch: ChunkState) -> IntegrateFlag
         let first = &sh.firsts[i];
         fr = _mm256_add_pd(fr, load(&first[0]));
         tr = _mm256_add_pd(tr, load(&first[1]));
-        store(fout, fr);
         let m = sh.mass[i] * sh.mfac[i];
         let inertia = 0.4 * m * sh.rref[i] * sh.rref[i];
         let (v0, w0) = (load(v), load(w));
@@ -234,13 +227,11 @@ mod tests {
         };
         let run = |vector: bool| {
             let (mut x, mut v, mut w) = (x0.clone(), v0.clone(), w0.clone());
-            let mut f = vec![Vec3::ZERO; n];
             let ch = ChunkState {
                 base: 0,
                 x: &mut x,
                 v: &mut v,
                 w: &mut w,
-                f: &mut f,
             };
             let flags = match vector {
                 // SAFETY: AVX2 checked by the caller.
@@ -254,7 +245,7 @@ mod tests {
                 flags.not_finite as u64,
                 flags.left_domain as u64,
             ];
-            for a in [&x, &v, &w, &f] {
+            for a in [&x, &v, &w] {
                 bits.extend(a.iter().flat_map(|p| [p.x, p.y, p.z]).map(f64::to_bits));
             }
             bits

@@ -228,7 +228,6 @@ pub struct Solver {
     links: PairLinks,
     first: Vec<[Vec3; 2]>,
     wall_ref: Vec<Vec3>,
-    force: Vec<Vec3>,
     ext_force: Vec<Vec3>,
     stale: bool,
     /// Largest squared displacement from the Verlet reference after the
@@ -268,7 +267,6 @@ impl Solver {
             links: PairLinks::default(),
             first: vec![[Vec3::ZERO; 2]; n],
             wall_ref: Vec::new(),
-            force: vec![Vec3::ZERO; n],
             ext_force: vec![Vec3::ZERO; n],
             particles,
             bonds,
@@ -444,7 +442,7 @@ impl Solver {
             verlet_ref: self.verlet.reference_positions(),
             prefetch,
         };
-        let flags = integrate::integrate(&mut self.particles, &inp, &mut self.force);
+        let flags = integrate::integrate(&mut self.particles, &inp);
         self.moved2 = (inp.verlet_ref.len() == self.particles.len()).then_some(flags.moved2_m2);
         self.dissipation.damping_translational_j += flags.damping_translational_j;
         self.dissipation.damping_rotational_j += flags.damping_rotational_j;
@@ -550,9 +548,21 @@ impl Solver {
             .refresh_coefficients(&self.particles, &self.table);
     }
 
-    /// Last step's resultant force on each particle, N.
-    pub fn force(&self) -> &[Vec3] {
-        &self.force
+    /// Last step's resultant force on each particle (pairs and walls,
+    /// before damping), N. Gathered on demand from the step's stored pair
+    /// outputs and wall forces in the integrate pass's order, so it has the
+    /// bits of the force the step used; the step itself does not write it
+    /// (that saved 48 B a particle of memory traffic a step). Zero before
+    /// the first step.
+    pub fn force(&self) -> Vec<Vec3> {
+        let out = &self.contacts.out;
+        (0..self.particles.len())
+            .map(|i| {
+                let (mut f, mut t) = (self.ext_force[i], Vec3::ZERO);
+                self.links.gather(out, &self.first[i], i, &mut f, &mut t);
+                f
+            })
+            .collect()
     }
 
     /// Number of Verlet pairs in touch (normal force > 0).
