@@ -119,7 +119,7 @@ fn vtk_series_and_scene_messages_match_the_artifacts_and_a_cache_hit_writes_none
     assert_eq!(data_array(&b0, "connectivity").len(), 2 * 8 * bonds);
 
     // dem.ucs: every 40th sample and the final state, in time order.
-    let frames = samples / 40 + usize::from(samples % 40 != 0);
+    let frames = samples / 40 + usize::from(!samples.is_multiple_of(40));
     let ucs_dir = run.join("vtk/ucs");
     let list = pvd_files(&ucs_dir.join("particles.pvd"));
     assert_eq!(list.len(), frames, "{samples} samples: {list:?}");
@@ -155,7 +155,7 @@ fn vtk_series_and_scene_messages_match_the_artifacts_and_a_cache_hit_writes_none
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let py: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        let scene_frames = samples / 20 + usize::from(samples % 20 != 0);
+        let scene_frames = samples / 20 + usize::from(!samples.is_multiple_of(20));
         for (topic, count) in [("/scene/ucs", scene_frames), ("/scene/pack", 1)] {
             let v = &py["validated"][topic];
             assert_eq!(v["schema"], "foxglove.SceneUpdate", "{topic}");

@@ -22,7 +22,7 @@ fn calibration_trials_are_cached_and_a_rerun_is_free() {
     );
     let log = first["log"].as_str().unwrap();
     let cal = run_json(&dir, &["inspect", log, "--node", "cal", "--json"], 0);
-    assert!(cal["trials"].as_array().unwrap().len() >= 1);
+    assert!(!cal["trials"].as_array().unwrap().is_empty());
     let peak_err = cal["peak_error"].as_f64().unwrap();
     if cal["converged"].as_bool().unwrap() {
         assert!(

@@ -1,6 +1,10 @@
 //! Pipeline files: the spanned TOML tree, the declared model, the graph
 //! checks, `$axis` substitution, and the check-and-expand step that seals a
 //! [`check::Plan`].
+#![allow(
+    clippy::result_large_err,
+    reason = "a Diagnostic (file, line, key, source snippet) is returned once per bad pipeline file, never on a hot path; boxing it would buy nothing"
+)]
 
 pub mod check;
 pub mod diag;

@@ -104,7 +104,7 @@ impl<'a> RunnerObserver<'a> {
         match choice {
             Snapshots::None => false,
             Snapshots::Final => last,
-            Snapshots::Every(n) => last || (samples > 0 && samples % n == 0),
+            Snapshots::Every(n) => last || (samples > 0 && samples.is_multiple_of(n)),
         }
     }
 

@@ -57,6 +57,10 @@ fn bar_ok(b: &BarProps) -> bool {
 }
 
 /// The energy split of `test` (formulas in the crate docs).
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > y)` is meant: it is also true when x is NaN, which must be rejected too"
+)]
 pub fn balance(params: &BalanceParams, test: &ProcessedTest) -> Result<EnergyBalance, EnergyError> {
     params.validate()?;
     let p = &test.pulses;

@@ -418,8 +418,8 @@ fn refine(
         converged,
     };
     let finite = [fit.k, fit.m, fit.rmse].iter().all(|v| v.is_finite())
-        && fit.k_std_error.map_or(true, f64::is_finite)
-        && fit.m_std_error.map_or(true, f64::is_finite);
+        && fit.k_std_error.is_none_or(f64::is_finite)
+        && fit.m_std_error.is_none_or(f64::is_finite);
     if finite {
         Some(fit)
     } else {

@@ -59,6 +59,10 @@ pub fn propagate(signal: &[f64], dt_s: f64, distance_m: f64, bar: &BarProps) -> 
 
 /// [`propagate`] with a table built once by the caller (processing moves
 /// three waves through two bars; the table costs a few milliseconds).
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > y)` is meant: it is also true when x is NaN, which must be rejected too"
+)]
 pub fn propagate_with_table(
     signal: &[f64],
     dt_s: f64,

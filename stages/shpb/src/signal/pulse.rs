@@ -62,6 +62,10 @@ fn walk_back(x: &[f64], from: usize, thr: f64) -> usize {
 
 /// Detect the incident pulse (see module docs). `None` when the channel has
 /// no positive pulse or no pre-trigger samples.
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > y)` is meant: it is also true when x is NaN, which must be rejected too"
+)]
 pub fn detect_incident(
     x: &[f64],
     trigger_fraction: f64,

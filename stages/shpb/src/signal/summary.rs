@@ -7,6 +7,10 @@ use super::processed::{ForceBalance, SpecimenCurves, TestSummary};
 /// Least-squares line `y = a + b·x`: `(slope b, intercept a, R²)`; None with
 /// fewer than 2 points or no spread in `x`. R² is 1 when `y` has no spread
 /// and the fit is exact.
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > y)` is meant: it is also true when x is NaN, which must be rejected too"
+)]
 pub fn line_fit(x: &[f64], y: &[f64]) -> Option<(f64, f64, f64)> {
     let n = x.len().min(y.len());
     if n < 2 {
@@ -43,6 +47,10 @@ pub fn argmax(x: &[f64]) -> usize {
 }
 
 /// Force-balance index over the loaded part (see [`ForceBalance`]).
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > y)` is meant: it is also true when x is NaN, which must be rejected too"
+)]
 pub fn force_balance(
     c: &SpecimenCurves,
     threshold_fraction: f64,
@@ -66,9 +74,9 @@ pub fn force_balance(
         return fb;
     }
     let (mut sum, mut count, mut max) = (0.0, 0usize, 0.0f64);
-    for k in 0..mean.len() {
-        if mean[k] >= threshold_fraction * peak {
-            let r = (c.front_force_n[k] - c.back_force_n[k]).abs() / mean[k];
+    for (k, &m) in mean.iter().enumerate() {
+        if m >= threshold_fraction * peak {
+            let r = (c.front_force_n[k] - c.back_force_n[k]).abs() / m;
             fb.time_s.push(c.time_s[k]);
             fb.index.push(r);
             if k == peak_index {
