@@ -1,0 +1,81 @@
+//! End to end: where the CPU has AVX2, the DEM runs the packet pair kernel
+//! and the vector integrate; a CPU without it runs the scalar forms
+//! (`FROSTROCK_DEM_SCALAR=1` forces them here). Both must give the same
+//! artifacts, hash for hash, so a cache filled on one machine serves the
+//! other.
+
+mod common;
+
+use common::*;
+use std::process::Command;
+
+/// Node id → output hash of a `run --json` report.
+fn outputs(v: &serde_json::Value) -> Vec<(String, String)> {
+    v["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| {
+            (
+                n["id"].as_str().unwrap().to_owned(),
+                n["output"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect()
+}
+
+/// Run the binary in `cwd` with `FROSTROCK_DEM_SCALAR` set or not; parse
+/// its `--json` stdout.
+fn run(cwd: &std::path::Path, args: &[&str], scalar: bool) -> serde_json::Value {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_frostrock"));
+    cmd.current_dir(cwd).args(args);
+    match scalar {
+        true => cmd.env("FROSTROCK_DEM_SCALAR", "1"),
+        false => cmd.env_remove("FROSTROCK_DEM_SCALAR"),
+    };
+    let out = cmd.output().expect("the binary runs");
+    assert!(
+        out.status.success(),
+        "frostrock {args:?} (scalar {scalar})\nstderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+#[test]
+fn scalar_and_vector_kernels_give_the_same_artifacts() {
+    let dir = scratch("kernels");
+    let bench = [
+        "bench",
+        "dem",
+        "--particles",
+        "500",
+        "--steps",
+        "5",
+        "--json",
+    ];
+    let kernel = |scalar| run(&dir, &bench, scalar)["pair_kernel"].clone();
+    assert_eq!(kernel(true), "scalar");
+    if kernel(false) != "packet-avx2" {
+        eprintln!("no AVX2 on this CPU: both runs take the scalar forms");
+    }
+    let file = root().join("tests/data/dem-kernels.toml");
+    let f = file.to_str().unwrap();
+    let report = |scalar: bool| {
+        let out = dir.join(if scalar { "scalar" } else { "vector" });
+        let (c, o) = (out.join("cache"), out.to_str().unwrap().to_owned());
+        let c = c.to_str().unwrap().to_owned();
+        outputs(&run(
+            &dir,
+            &["run", f, "--json", "--cache", &c, "--out", &o],
+            scalar,
+        ))
+    };
+    let (vector, scalar) = (report(false), report(true));
+    let dem = vector
+        .iter()
+        .filter(|(id, _)| !id.starts_with("pore"))
+        .count();
+    assert_eq!(dem, 3, "pack, freeze and UCS ran: {vector:?}");
+    assert_eq!(vector, scalar);
+}
