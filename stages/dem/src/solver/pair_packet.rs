@@ -81,6 +81,8 @@ struct Geometry4 {
     lj: F4,
     vn: F4,
     vs: V4,
+    /// ω_j − ω_i, rad/s.
+    dw: V4,
 }
 
 /// The contact results of four lanes.
@@ -151,15 +153,19 @@ struct Bond4 {
 
 /// Particle kinematics of the four pairs `ii`-`jj`.
 #[inline(always)]
-fn geometry4(p: &Kin, ii: [usize; LANES], jj: [usize; LANES], d: V4, d2: F4) -> Geometry4 {
+fn geometry4(
+    p: &Kin,
+    (ii, jj): ([usize; LANES], [usize; LANES]),
+    (ri, rj): (F4, F4),
+    d: V4,
+    d2: F4,
+) -> Geometry4 {
     let zero = F4::splat(0.0);
     let dist = d2.sqrt();
     let n = dist.gt(zero).select3(
         d.scale(F4::splat(1.0) / dist),
         V4::splat(Vec3::new(0.0, 0.0, 1.0)),
     );
-    let ri = lanes1(|l| p.r[ii[l]]);
-    let rj = lanes1(|l| p.r[jj[l]]);
     let gap = dist - ri - rj;
     let half = F4::splat(0.5);
     let li = ri + half * gap;
@@ -176,6 +182,7 @@ fn geometry4(p: &Kin, ii: [usize; LANES], jj: [usize; LANES], d: V4, d2: F4) -> 
         lj,
         vn,
         vs: vrel - n.scale(vn),
+        dw: wj - wi,
     }
 }
 
@@ -440,7 +447,8 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let intact_l = each(|l| entry[l] & INTACT != 0);
         let d = lanes3(|l| &kin.x[jj[l]]) - lanes3(|l| &kin.x[ii[l]]);
         let d2 = d.norm2();
-        let rr = lanes1(|l| kin.r[ii[l]]) + lanes1(|l| kin.r[jj[l]]);
+        let (ri, rj) = (lanes1(|l| kin.r[ii[l]]), lanes1(|l| kin.r[jj[l]]));
+        let rr = ri + rj;
         let touching = d2.lt(rr * rr).and(d2.ne(zero));
         let intact = M4::from_bools(intact_l);
         let active = touching.or(intact);
@@ -450,7 +458,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             }
             continue;
         }
-        let g = geometry4(&kin, ii, jj, d, d2);
+        let g = geometry4(&kin, (ii, jj), (ri, rj), d, d2);
         // [k_n, k_s, μ] as `Coefficients::get` makes them (k_s = k_n·(k_s/k_n)).
         let pair_kind = Idx4::new(each(|l| coefficients.kind[ks[l]] as u32 & 3));
         let kn = lanes1(|l| coefficients.kn[ks[l]]);
@@ -488,7 +496,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             cohesion: cohesion_t.lookup(kind),
             tan_phi: tan_phi_t.lookup(kind),
         };
-        let dth = (lanes3(|l| &kin.w[jj[l]]) - lanes3(|l| &kin.w[ii[l]])).scale(dt);
+        let dth = g.dw.scale(dt);
         let bd = bond4(&g, rec, (&geo, strength), dth, beta, dt, intact);
         // The common packet: four live pairs, no break, and the open ones
         // (bonded, apart) held nothing: its results go out in rows, with
