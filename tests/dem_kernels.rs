@@ -7,33 +7,16 @@
 mod common;
 
 use common::*;
-use std::process::Command;
 
-/// Node id → output hash of a `run --json` report.
-fn outputs(v: &serde_json::Value) -> Vec<(String, String)> {
-    v["nodes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| {
-            (
-                n["id"].as_str().unwrap().to_owned(),
-                n["output"].as_str().unwrap().to_owned(),
-            )
-        })
-        .collect()
-}
-
-/// Run the binary in `cwd` with `FROSTROCK_DEM_SCALAR` set or not; parse
-/// its `--json` stdout.
+/// `frostrock ARGS --json` in `cwd`, with `FROSTROCK_DEM_SCALAR` set or
+/// not; its parsed stdout.
 fn run(cwd: &std::path::Path, args: &[&str], scalar: bool) -> serde_json::Value {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_frostrock"));
-    cmd.current_dir(cwd).args(args);
-    match scalar {
-        true => cmd.env("FROSTROCK_DEM_SCALAR", "1"),
-        false => cmd.env_remove("FROSTROCK_DEM_SCALAR"),
-    };
-    let out = cmd.output().expect("the binary runs");
+    let out = frostrock_with(cwd, args, |cmd| {
+        match scalar {
+            true => cmd.env("FROSTROCK_DEM_SCALAR", "1"),
+            false => cmd.env_remove("FROSTROCK_DEM_SCALAR"),
+        };
+    });
     assert!(
         out.status.success(),
         "frostrock {args:?} (scalar {scalar})\nstderr: {}",
@@ -65,11 +48,12 @@ fn scalar_and_vector_kernels_give_the_same_artifacts() {
         let out = dir.join(if scalar { "scalar" } else { "vector" });
         let (c, o) = (out.join("cache"), out.to_str().unwrap().to_owned());
         let c = c.to_str().unwrap().to_owned();
-        outputs(&run(
+        let v = run(
             &dir,
             &["run", f, "--json", "--cache", &c, "--out", &o],
             scalar,
-        ))
+        );
+        node_field(&v, "output")
     };
     let (vector, scalar) = (report(false), report(true));
     let dem = vector

@@ -45,11 +45,16 @@ fn copy_tree(from: &Path, to: &Path) {
 
 /// Run the binary in `cwd`.
 pub fn frostrock(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_frostrock"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    frostrock_with(cwd, args, |_| {})
+}
+
+/// Run the binary in `cwd`, with `setup` applied to the command first (to
+/// set environment variables, say).
+pub fn frostrock_with(cwd: &Path, args: &[&str], setup: impl FnOnce(&mut Command)) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_frostrock"));
+    cmd.current_dir(cwd).args(args);
+    setup(&mut cmd);
+    cmd.output().expect("the binary runs")
 }
 
 /// Run and parse `--json` stdout, asserting the exit code.
@@ -66,8 +71,8 @@ pub fn run_json(cwd: &Path, args: &[&str], code: i32) -> serde_json::Value {
         .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)))
 }
 
-/// (id, cache) of each node of a run's JSON.
-pub fn caches(v: &serde_json::Value) -> Vec<(String, String)> {
+/// (id, `field`) of each node of a run's JSON (`field` a string).
+pub fn node_field(v: &serde_json::Value, field: &str) -> Vec<(String, String)> {
     v["nodes"]
         .as_array()
         .unwrap()
@@ -75,10 +80,15 @@ pub fn caches(v: &serde_json::Value) -> Vec<(String, String)> {
         .map(|n| {
             (
                 n["id"].as_str().unwrap().to_string(),
-                n["cache"].as_str().unwrap().to_string(),
+                n[field].as_str().unwrap().to_string(),
             )
         })
         .collect()
+}
+
+/// (id, cache) of each node of a run's JSON.
+pub fn caches(v: &serde_json::Value) -> Vec<(String, String)> {
+    node_field(v, "cache")
 }
 
 /// Ids of the nodes that were computed (cache miss).

@@ -53,6 +53,25 @@ fn jittered_block(n: usize, r: f64, a: f64, seed: u64) -> (ParticleSet, Vec<Bond
     (p, bonds)
 }
 
+/// Platens (stiffness 9e9 N/m) touching the bottom and the top of `p`.
+fn platens(p: &ParticleSet) -> Vec<Wall> {
+    let (mut zlo, mut zhi) = (f64::MAX, f64::MIN);
+    for (x, rad) in p.position_m.iter().zip(&p.radius_m) {
+        zlo = zlo.min(x.z - rad);
+        zhi = zhi.max(x.z + rad);
+    }
+    let plane = |z: f64, nz: f64| {
+        Wall::new(
+            WallShape::Plane {
+                point_m: Vec3::new(0.0, 0.0, z),
+                normal: Vec3::new(0.0, 0.0, nz),
+            },
+            9e9,
+        )
+    };
+    vec![plane(zlo, 1.0), plane(zhi, -1.0)]
+}
+
 /// Relative residual |input − stored − dissipated| / input.
 fn relative_residual(s: &Solver) -> f64 {
     let d = s.dissipation();
@@ -63,27 +82,7 @@ fn relative_residual(s: &Solver) -> f64 {
 fn bonded_block_crushed_by_platens_closes_the_energy_balance() {
     let r = 1e-3;
     let (p, bonds) = jittered_block(6, r, 2.0 * r, 3);
-    let (mut zlo, mut zhi) = (f64::MAX, f64::MIN);
-    for (x, rad) in p.position_m.iter().zip(&p.radius_m) {
-        zlo = zlo.min(x.z - rad);
-        zhi = zhi.max(x.z + rad);
-    }
-    let walls = vec![
-        Wall::new(
-            WallShape::Plane {
-                point_m: Vec3::new(0.0, 0.0, zlo),
-                normal: Vec3::new(0.0, 0.0, 1.0),
-            },
-            9e9,
-        ),
-        Wall::new(
-            WallShape::Plane {
-                point_m: Vec3::new(0.0, 0.0, zhi),
-                normal: Vec3::new(0.0, 0.0, -1.0),
-            },
-            9e9,
-        ),
-    ];
+    let walls = platens(&p);
     let mut m = MaterialParams::default();
     m.rock_rock.bond_tensile_strength_mpa = 15.0;
     m.rock_rock.bond_cohesion_mpa = 15.0;
@@ -267,31 +266,10 @@ fn dissipation_is_bit_identical_at_1_2_and_4_threads() {
 fn resultant_forces_sum_to_the_platen_forces() {
     let r = 1e-3;
     let (p, bonds) = jittered_block(5, r, 2.0 * r, 5);
-    let (mut zlo, mut zhi) = (f64::MAX, f64::MIN);
-    for (x, rad) in p.position_m.iter().zip(&p.radius_m) {
-        zlo = zlo.min(x.z - rad);
-        zhi = zhi.max(x.z + rad);
-    }
-    let plane = |z: f64, nz: f64| {
-        Wall::new(
-            WallShape::Plane {
-                point_m: Vec3::new(0.0, 0.0, z),
-                normal: Vec3::new(0.0, 0.0, nz),
-            },
-            9e9,
-        )
-    };
+    let walls = platens(&p);
     let mut cfg = SolverConfig::for_particles(&p);
     cfg.damping = 0.0;
-    let mut s = Solver::new(
-        p,
-        bonds,
-        vec![plane(zlo, 1.0), plane(zhi, -1.0)],
-        MaterialParams::default(),
-        0.0,
-        cfg,
-    )
-    .unwrap();
+    let mut s = Solver::new(p, bonds, walls, MaterialParams::default(), 0.0, cfg).unwrap();
     assert!(
         s.force().iter().all(|f| *f == Vec3::ZERO),
         "zero before the first step"

@@ -326,9 +326,9 @@ impl PairSlots<'_> {
 }
 
 /// The chunk's pairs (chunk-local indices, in pair order, with [`INTACT`]
-/// set where the bond is intact) that carry or drop something this step: an intact bond, touching, or holding a force
-/// or shear spring from the last step (or, with a bond record, a bond
-/// output). The others would leave every value as it is
+/// set where the bond is intact) that carry or drop something this step:
+/// an intact bond, touching, or holding a force or shear spring from the
+/// last step (or, with a bond record, a bond output). The others would leave every value as it is
 /// ([`PairSlots::idle`] on a zero state), so the packets skip them.
 ///
 /// The touching test has the packet's operations, so a pair is skipped only
@@ -390,13 +390,9 @@ fn prefetch_second_kinematics(kin: &Kin, pairs: &[[u32; 2]], live: &[u32], at: u
 pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
     let ChunkRange { pa, pb, k0, k1, b0 } = ChunkRange::of(inp.links, ch.c);
     let kin = Kin::new(p);
-    let ChunkPairs {
-        ends: pairs,
-        coefficients,
-        bond_of,
-    } = ChunkPairs::of(inp, k0, k1);
-    let np = k1 - k0;
     let cp = ChunkPairs::of(inp, k0, k1);
+    let (pairs, coefficients, bond_of) = (cp.ends, cp.coefficients, cp.bond_of);
+    let np = k1 - k0;
     let mut st = PairSlots {
         out: &mut ch.out[..np],
         shear: &mut ch.shear[..np],
