@@ -44,6 +44,27 @@ impl Idx4 {
     }
 }
 
+/// Whether the four pairs `ends` ([first, second] particle indices) lie
+/// inside a chunk: each first minus `pa` below `nf` (the chunk's first
+/// particles), each second below `n` (the set). `nf` and `n` must be ≥ 1.
+/// One unsigned compare for all eight indices, so the packet kernel can
+/// check its particle indices once a packet (`pair_packet::at`).
+#[inline(always)]
+pub fn ends_inside(ends: [[u32; 2]; 4], pa: u32, nf: u32, n: u32) -> bool {
+    assert!(nf >= 1 && n >= 1, "ends_inside: empty ranges");
+    let word = |e: [u32; 2]| (u64::from(e[0]) | u64::from(e[1]) << 32) as i64;
+    // SAFETY: see the module note.
+    unsafe {
+        let v = _mm256_set_epi64x(word(ends[3]), word(ends[2]), word(ends[1]), word(ends[0]));
+        // first − pa (wrapping, so a first below pa is huge), second − 0.
+        let t = _mm256_sub_epi32(v, _mm256_set1_epi64x(i64::from(pa)));
+        let lim = _mm256_set1_epi64x(word([nf - 1, n - 1]));
+        // t ≤ lim, unsigned, lane by lane: max(t, lim) = lim.
+        let ok = _mm256_cmpeq_epi32(_mm256_max_epu32(t, lim), lim);
+        _mm256_movemask_epi8(ok) == -1
+    }
+}
+
 impl std::fmt::Debug for F4 {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "F4({:?})", self.to_array())
@@ -494,6 +515,43 @@ mod tests {
         assert_eq!(nan.ne(z).bits(), 0b1001);
         assert_eq!(nan.eq(z).bits(), 0b0110);
         assert_eq!(nan.lt(z).bits() | nan.ge(z).bits(), 0b1110);
+    }
+
+    #[test]
+    fn ends_inside_is_the_scalar_test() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let scalar = |e: [[u32; 2]; 4], pa: u32, nf: u32, n: u32| {
+            e.iter().all(|&[i, j]| i.wrapping_sub(pa) < nf && j < n)
+        };
+        let mut rng = crate::solver::test_rng::Lcg(11);
+        let mut pick = |m: u32| (rng.next() * f64::from(m)) as u32;
+        let mut inside = 0;
+        for _ in 0..20_000 {
+            // Near the edges: pa, pa + nf, n and the u32 range's ends.
+            let (pa, nf, n) = (pick(40), 1 + pick(40), 1 + pick(120));
+            let near = |c: u32, r: u32| c.wrapping_add(r).wrapping_sub(3);
+            let mut e = [[0; 2]; 4];
+            for x in &mut e {
+                *x = match pick(8) {
+                    0 => [near(pa, pick(7)), near(n, pick(7))],
+                    1 => [near(pa + nf, pick(7)), pick(130)],
+                    _ => [pa + pick(nf), pick(n)],
+                };
+                if pick(50) == 0 {
+                    x[pick(2) as usize] = u32::MAX - pick(3);
+                }
+            }
+            let want = scalar(e, pa, nf, n);
+            inside += usize::from(want);
+            assert_eq!(
+                super::ends_inside(e, pa, nf, n),
+                want,
+                "{e:?} pa {pa} nf {nf} n {n}"
+            );
+        }
+        assert!(inside > 1_000, "too few inside cases: {inside}");
     }
 
     #[test]

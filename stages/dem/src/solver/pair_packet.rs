@@ -18,7 +18,7 @@
 
 use super::bonds::{BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, slide_loss, Kin};
-use super::lanes::{pairs as lane_pairs, rows, Idx4, F4, M4, V4};
+use super::lanes::{ends_inside, pairs as lane_pairs, rows, Idx4, F4, M4, V4};
 use super::packet_store::{add_first, put_bond, put_contact, put_out};
 use super::pairs::{
     holds_force, one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut,
@@ -30,6 +30,27 @@ use crate::vec3::Vec3;
 
 /// Pairs per packet.
 const LANES: usize = 4;
+
+/// `&s[i]` without the bounds check, for the indices a chunk has checked
+/// (the packet loop's notes); checked in debug builds.
+///
+/// SAFETY: the caller guarantees `i < s.len()`.
+#[inline(always)]
+unsafe fn at<T>(s: &[T], i: usize) -> &T {
+    debug_assert!(i < s.len());
+    // SAFETY: the caller's guarantee.
+    unsafe { s.get_unchecked(i) }
+}
+
+/// `&mut s[i]` without the bounds check (as [`at`]).
+///
+/// SAFETY: the caller guarantees `i < s.len()`.
+#[inline(always)]
+unsafe fn at_mut<T>(s: &mut [T], i: usize) -> &mut T {
+    debug_assert!(i < s.len());
+    // SAFETY: the caller's guarantee.
+    unsafe { s.get_unchecked_mut(i) }
+}
 
 /// Four values made by `f` from the lane index (an array literal: no
 /// iterator or drop guard in the hot loop, unlike `std::array::from_fn`).
@@ -151,12 +172,14 @@ struct Bond4 {
     moment: V4,
 }
 
-/// Particle kinematics of the four pairs `ii`-`jj`.
+/// Pair kinematics of four lanes from the particles' radii `ri`, `rj`,
+/// angular velocities `wi`, `wj` and velocities `vi`, `vj`, and the centre
+/// offset `d` (of squared length `d2`).
 #[inline(always)]
 fn geometry4(
-    p: &Kin,
-    (ii, jj): ([usize; LANES], [usize; LANES]),
     (ri, rj): (F4, F4),
+    (wi, wj): (V4, V4),
+    (vi, vj): (V4, V4),
     d: V4,
     d2: F4,
 ) -> Geometry4 {
@@ -170,10 +193,8 @@ fn geometry4(
     let half = F4::splat(0.5);
     let li = ri + half * gap;
     let lj = rj + half * gap;
-    let wi = lanes3(|l| &p.w[ii[l]]);
-    let wj = lanes3(|l| &p.w[jj[l]]);
     let w = wj.scale(lj) + wi.scale(li);
-    let vrel = lanes3(|l| &p.v[jj[l]]) - lanes3(|l| &p.v[ii[l]]) - w.cross(n);
+    let vrel = vj - vi - w.cross(n);
     let vn = vrel.dot(n);
     Geometry4 {
         n,
@@ -391,8 +412,10 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let ChunkRange { pa, pb, k0, k1, b0 } = ChunkRange::of(inp.links, ch.c);
     let kin = Kin::new(p);
     let cp = ChunkPairs::of(inp, k0, k1);
-    let (pairs, coefficients, bond_of) = (cp.ends, cp.coefficients, cp.bond_of);
     let np = k1 - k0;
+    // Every pair array np long, so a live entry indexes each (`at`).
+    let (pairs, bond_of) = (&cp.ends[..np], &cp.bond_of[..np]);
+    let coefficients = cp.coefficients.slice(0, np);
     let mut st = PairSlots {
         out: &mut ch.out[..np],
         shear: &mut ch.shear[..np],
@@ -429,6 +452,20 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
     let live = live_pairs(&kin, pairs, bond_of, st.recs, b0, &st, inp.prefetch);
+    // The bounds of [`ends_inside`]: first particles pa..pb ≤ n, all in u32.
+    let (n, nf) = (kin.x.len(), st.first.len());
+    let narrow = |v: usize| u32::try_from(v).expect("pair pass: over 2^32 particles");
+    let (pa32, nf32, n32) = (narrow(pa), narrow(nf), narrow(n));
+    assert!(
+        pa + nf <= n,
+        "pair pass: the chunk's first particles outside the set"
+    );
+    // An intact bond's record is the chunk's (`live_pairs` indexed it), so
+    // its index is within the bond arrays.
+    assert!(
+        b0 + st.recs.len() <= inp.bond_kind.len().min(inp.stiffness.len()),
+        "pair pass: the chunk's bonds outside the bond arrays"
+    );
     let packets = live.chunks_exact(LANES);
     let tail = packets.remainder();
     for (q, packet) in packets.enumerate() {
@@ -437,13 +474,35 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         }
         let entry: [u32; LANES] = each(|l| packet[l]);
         let ks = each(|l| (entry[l] & !INTACT) as usize);
-        let ends = each(|l| pairs[ks[l]]);
+        // SAFETY (every `at` with a `ks` index): the entries are indices of
+        // the chunk's pairs (`live_pairs`), and each pair array is np long.
+        let ends = each(|l| unsafe { *at(pairs, ks[l]) });
         let (ii, jj) = (each(|l| ends[l][0] as usize), each(|l| ends[l][1] as usize));
-        let bl = each(|l| bond_of[ks[l]]);
+        // The particle indices, checked once for all the packet's reads
+        // (`at` with `ii`, `jj`): the first among the chunk's first particles,
+        // both in the set.
+        assert!(
+            ends_inside(ends, pa32, nf32, n32),
+            "pair pass: a pair's particle outside the chunk or the set"
+        );
+        let bl = each(|l| unsafe { *at(bond_of, ks[l]) });
         let intact_l = each(|l| entry[l] & INTACT != 0);
-        let d = lanes3(|l| &kin.x[jj[l]]) - lanes3(|l| &kin.x[ii[l]]);
+        // SAFETY (particle arrays, all n long as `Kin` makes them): checked
+        // by `ends_inside` (a first particle is below pa + nf ≤ n).
+        let (xi, xj, vi, vj, wi, wj, ri, rj) = unsafe {
+            (
+                lanes3(|l| at(kin.x, ii[l])),
+                lanes3(|l| at(kin.x, jj[l])),
+                lanes3(|l| at(kin.v, ii[l])),
+                lanes3(|l| at(kin.v, jj[l])),
+                lanes3(|l| at(kin.w, ii[l])),
+                lanes3(|l| at(kin.w, jj[l])),
+                lanes1(|l| *at(kin.r, ii[l])),
+                lanes1(|l| *at(kin.r, jj[l])),
+            )
+        };
+        let d = xj - xi;
         let d2 = d.norm2();
-        let (ri, rj) = (lanes1(|l| kin.r[ii[l]]), lanes1(|l| kin.r[jj[l]]));
         let rr = ri + rj;
         let touching = d2.lt(rr * rr).and(d2.ne(zero));
         let intact = M4::from_bools(intact_l);
@@ -454,13 +513,21 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             }
             continue;
         }
-        let g = geometry4(&kin, (ii, jj), (ri, rj), d, d2);
+        let g = geometry4((ri, rj), (wi, wj), (vi, vj), d, d2);
         // [k_n, k_s, μ] as `Coefficients::get` makes them (k_s = k_n·(k_s/k_n)).
-        let pair_kind = Idx4::new(each(|l| coefficients.kind[ks[l]] as u32 & 3));
-        let kn = lanes1(|l| coefficients.kn[ks[l]]);
+        let pair_kind = Idx4::new(each(
+            |l| unsafe { *at(coefficients.kind, ks[l]) } as u32 & 3,
+        ));
+        let kn = lanes1(|l| unsafe { *at(coefficients.kn, ks[l]) });
         let ks_c = kn * contact_sf_t.lookup(pair_kind);
         let coef = (kn, ks_c, mu_t.lookup(pair_kind));
-        let ct = contact4(&g, coef, lanes3(|l| &st.shear[ks[l]]), dt, touching);
+        let (held_shear, held_normal) = unsafe {
+            (
+                lanes3(|l| at(st.shear, ks[l])),
+                lanes1(|l| *at(st.normal, ks[l])),
+            )
+        };
+        let ct = contact4(&g, coef, held_shear, dt, touching);
         // Each lane's bond record: its own where the bond is intact, else
         // an intact lane's (its results are dropped: `carries` is masked
         // with `intact`), so the loads need no branch a lane. A packet
@@ -470,11 +537,14 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let (rec, kind, stiff) = if intact_bits != 0 {
             let fill = bl[intact_bits.trailing_zeros() as usize] as usize;
             let b = each(|l| if intact_l[l] { bl[l] as usize } else { fill });
-            (
-                each(|l| &st.recs[b[l] - b0]),
-                Idx4::new(each(|l| inp.bond_kind[b[l]] as u32 & 3)),
-                each(|l| inp.stiffness[b[l]]),
-            )
+            // SAFETY: intact bonds only (the assert after `live_pairs`).
+            unsafe {
+                (
+                    each(|l| at(st.recs, b[l] - b0)),
+                    Idx4::new(each(|l| *at(inp.bond_kind, b[l]) as u32 & 3)),
+                    each(|l| *at(inp.stiffness, b[l])),
+                )
+            }
         } else {
             (
                 [&none_rec; LANES],
@@ -499,12 +569,16 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         // the values the scalar law would store, and the slip losses are
         // booked in pair order. (Decided before the forces are assembled,
         // so the bond state goes out first and need not live on.)
+        // (`holds`: the scalar `normal != 0 || shear != ZERO`, NaN included,
+        // as masks: a branch a lane mispredicts where contacts come and go.)
+        let holds = held_normal
+            .ne(zero)
+            .or(held_shear.x.ne(zero))
+            .or(held_shear.y.ne(zero))
+            .or(held_shear.z.ne(zero));
         let plain = active.bits() == 0xF
             && bd.carries.bits() == intact.bits()
-            && (0..LANES).all(|l| {
-                touching.bits() >> l & 1 != 0
-                    || (st.normal[ks[l]] == 0.0 && st.shear[ks[l]] == Vec3::ZERO)
-            });
+            && holds.and(touching.not()).bits() == 0;
         if !plain {
             // Any other packet (a break, a contact that opens): the scalar
             // law pair by pair, which gives the lanes' bits (the kernels'
@@ -519,7 +593,12 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             let force = rows(bd.fn_new, fs.x, fs.y, fs.z);
             let moment = rows(bd.mt_new, mb.x, mb.y, mb.z);
             for l in (0..LANES).filter(|&l| intact_l[l]) {
-                put_bond(&mut st.recs[bl[l] as usize - b0], force[l], moment[l]);
+                // SAFETY: an intact bond (the assert after `live_pairs`).
+                put_bond(
+                    unsafe { at_mut(st.recs, bl[l] as usize - b0) },
+                    force[l],
+                    moment[l],
+                );
             }
         }
         let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
@@ -544,9 +623,12 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             }
         }
         for (l, &k) in ks.iter().enumerate() {
-            put_contact(&mut st.shear[k], &mut st.normal[k], contact[l]);
-            put_out(&mut st.out[k], out[l], out_yz[l]);
-            add_first(&mut st.first[ii[l] - pa], first_rows[l], first_yz[l]);
+            // SAFETY: `k` is from `ks`; the first particle by `ends_inside`.
+            unsafe {
+                put_contact(at_mut(st.shear, k), at_mut(st.normal, k), contact[l]);
+                put_out(at_mut(st.out, k), out[l], out_yz[l]);
+                add_first(at_mut(st.first, ii[l] - pa), first_rows[l], first_yz[l]);
+            }
         }
     }
     // The last live pairs (fewer than four): the scalar law.
