@@ -46,19 +46,21 @@ impl Idx4 {
 
 /// Whether the four pairs `ends` ([first, second] particle indices) lie
 /// inside a chunk: each first minus `pa` below `nf` (the chunk's first
-/// particles), each second below `n` (the set). `nf` and `n` must be ≥ 1.
-/// One unsigned compare for all eight indices, so the packet kernel can
-/// check its particle indices once a packet (`pair_packet::at`).
+/// particles), each second below `n` (the set); never when a range is
+/// empty. One unsigned compare for all eight indices, so the packet kernel
+/// can check its particle indices once a packet (`pair_packet::at`).
 #[inline(always)]
 pub fn ends_inside(ends: [[u32; 2]; 4], pa: u32, nf: u32, n: u32) -> bool {
-    assert!(nf >= 1 && n >= 1, "ends_inside: empty ranges");
+    let (Some(last_first), Some(last)) = (nf.checked_sub(1), n.checked_sub(1)) else {
+        return false;
+    };
     let word = |e: [u32; 2]| (u64::from(e[0]) | u64::from(e[1]) << 32) as i64;
     // SAFETY: see the module note.
     unsafe {
         let v = _mm256_set_epi64x(word(ends[3]), word(ends[2]), word(ends[1]), word(ends[0]));
         // first − pa (wrapping, so a first below pa is huge), second − 0.
         let t = _mm256_sub_epi32(v, _mm256_set1_epi64x(i64::from(pa)));
-        let lim = _mm256_set1_epi64x(word([nf - 1, n - 1]));
+        let lim = _mm256_set1_epi64x(word([last_first, last]));
         // t ≤ lim, unsigned, lane by lane: max(t, lim) = lim.
         let ok = _mm256_cmpeq_epi32(_mm256_max_epu32(t, lim), lim);
         _mm256_movemask_epi8(ok) == -1
@@ -529,8 +531,9 @@ mod tests {
         let mut pick = |m: u32| (rng.next() * f64::from(m)) as u32;
         let mut inside = 0;
         for _ in 0..20_000 {
-            // Near the edges: pa, pa + nf, n and the u32 range's ends.
-            let (pa, nf, n) = (pick(40), 1 + pick(40), 1 + pick(120));
+            // Near the edges: pa, pa + nf, n, the u32 range's ends, and
+            // empty ranges (nf or n zero now and then).
+            let (pa, nf, n) = (pick(40), pick(41), pick(121));
             let near = |c: u32, r: u32| c.wrapping_add(r).wrapping_sub(3);
             let mut e = [[0; 2]; 4];
             for x in &mut e {
