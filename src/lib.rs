@@ -12,6 +12,7 @@ pub mod cli;
 pub mod clock;
 pub mod error;
 pub mod exec;
+pub mod huge_pages;
 pub mod inspect;
 pub mod log;
 pub mod memo;

@@ -3,6 +3,10 @@
 
 use clap::Parser;
 
+/// Large buffers on huge pages (see `frostrock::huge_pages`).
+#[global_allocator]
+static ALLOC: frostrock::huge_pages::HugePageAlloc = frostrock::huge_pages::HugePageAlloc;
+
 fn main() {
     let cli = frostrock::cli::Cli::parse();
     if let Err(e) = frostrock::cli::dispatch(cli) {

@@ -308,8 +308,8 @@ impl V4 {
         }
     }
 
-    /// The lanes as vectors.
-    #[inline(always)]
+    /// The lanes as vectors (for tests).
+    #[cfg(test)]
     pub fn to_lanes(self) -> [Vec3; 4] {
         let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
         let v = |k: usize| Vec3::new(x[k], y[k], z[k]);

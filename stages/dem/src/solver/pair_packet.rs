@@ -17,7 +17,7 @@
 //! contacts, skipped pairs and breaking bonds).
 
 use super::bonds::{BondRecord, BondStatus, BondStrength};
-use super::contacts::{contact_open, slide_loss, Kin};
+use super::contacts::{contact_open, Kin};
 use super::lanes::{ends_inside, pairs as lane_pairs, rows, Idx4, F4, M4, V4};
 use super::packet_store::{add_first, put_bond, put_contact, put_out};
 use super::pairs::{
@@ -112,9 +112,9 @@ struct Contact4 {
     fn_: F4,
     /// Lanes that slide (touching only).
     slide: M4,
-    /// Slip loss of each sliding lane, J ([`slide_loss`]; computed here, so
+    /// Slip loss of each sliding lane, J ([`super::contacts::slide_loss`]; computed here, so
     /// the rotated, trial and capped forces need not live on).
-    loss: [f64; LANES],
+    loss: F4,
     /// Final shear force, N.
     fs: V4,
 }
@@ -226,7 +226,7 @@ fn contact4(
         return Contact4 {
             fn_,
             slide,
-            loss: [0.0; LANES],
+            loss: F4::splat(0.0),
             fs: trial,
         };
     }
@@ -234,14 +234,18 @@ fn contact4(
     let capped = m
         .gt(F4::splat(0.0))
         .select3(trial.scale(cap / m), V4::splat(Vec3::ZERO));
-    let (f_rot_l, capped_l, trial_l) = (f_rot.to_lanes(), capped.to_lanes(), trial.to_lanes());
-    let ks = ks.to_array();
     Contact4 {
         fn_,
         slide,
-        loss: each(|l| slide_loss(f_rot_l[l], capped_l[l], trial_l[l], ks[l])),
+        loss: slide_loss4(f_rot, capped, trial, ks),
         fs: slide.select3(capped, trial),
     }
+}
+
+/// [`slide_loss`] on four lanes (the same operations in the same order).
+#[inline(always)]
+fn slide_loss4(f_rot: V4, cap: V4, trial: V4, ks: F4) -> F4 {
+    (f_rot + cap).dot(trial - cap) / (F4::splat(2.0) * ks)
 }
 
 /// [`super::bonds::bond_part`] on four lanes (results used where intact).
@@ -615,10 +619,10 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let first_yz = lane_pairs(t_first.y, t_first.z);
         let slide = ct.slide.bits();
         if slide != 0 {
-            let ks_c = ks_c.to_array();
+            let (ks_c, loss) = (ks_c.to_array(), ct.loss.to_array());
             for l in (0..LANES).filter(|l| slide >> l & 1 != 0) {
                 if ks_c[l] > 0.0 {
-                    acc.friction_j += ct.loss[l];
+                    acc.friction_j += loss[l];
                 }
             }
         }
