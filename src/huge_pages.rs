@@ -16,6 +16,10 @@
 //! touch; smaller ones go to the system allocator unchanged. Where huge
 //! pages are off the mark is refused and the mapping keeps 4 KiB pages.
 //! Only where memory lives changes: results keep their bits.
+//!
+//! `FROSTROCK_HUGE_PAGES=0` in the environment leaves the mark off (the
+//! mappings stay, on 4 KiB pages): for systems where huge pages cost more
+//! than they give, and to measure what they give with one binary.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 
@@ -36,6 +40,15 @@ fn mapped(layout: &Layout) -> bool {
     cfg!(target_os = "linux") && layout.size() >= LARGE && layout.align() <= HUGE_PAGE
 }
 
+/// The environment variable that turns the huge-page mark off (`0`).
+pub const ENV: &str = "FROSTROCK_HUGE_PAGES";
+
+/// Whether a value of [`ENV`] asks for huge pages: anything but `0` (and
+/// no value) does.
+pub fn wanted(value: Option<&[u8]>) -> bool {
+    value != Some(b"0")
+}
+
 /// Bytes of the mapping for `size` bytes: whole huge pages.
 fn mapping_len(size: usize) -> usize {
     size.next_multiple_of(HUGE_PAGE)
@@ -43,8 +56,33 @@ fn mapping_len(size: usize) -> usize {
 
 #[cfg(target_os = "linux")]
 mod map {
-    use super::{mapping_len, HUGE_PAGE};
+    use super::{mapping_len, wanted, HUGE_PAGE};
+    use std::ffi::CStr;
     use std::ptr::null_mut;
+    use std::sync::atomic::{AtomicU8, Ordering};
+
+    /// [`super::ENV`] as read at the first large allocation: 0 not read
+    /// yet, 1 huge pages, 2 none.
+    static MARK: AtomicU8 = AtomicU8::new(0);
+
+    /// Whether to mark mappings for huge pages. Reads the environment with
+    /// `getenv`, which does not allocate (this runs inside the allocator).
+    fn mark() -> bool {
+        match MARK.load(Ordering::Relaxed) {
+            1 => true,
+            2 => false,
+            _ => {
+                // SAFETY: a NUL-terminated name; the value, if any, is a C
+                // string owned by the environment, read at once.
+                let on = unsafe {
+                    let v = libc::getenv(c"FROSTROCK_HUGE_PAGES".as_ptr());
+                    wanted((!v.is_null()).then(|| CStr::from_ptr(v).to_bytes()))
+                };
+                MARK.store(if on { 1 } else { 2 }, Ordering::Relaxed);
+                on
+            }
+        }
+    }
 
     /// A fresh zeroed mapping of [`mapping_len`]`(size)` bytes at a 2 MiB
     /// boundary, marked for huge pages; null if the system has no memory.
@@ -75,7 +113,9 @@ mod map {
                 libc::munmap(end as *mut libc::c_void, span_end - end);
             }
             // A hint: refused where huge pages are off, and then harmless.
-            libc::madvise(aligned as *mut libc::c_void, len, libc::MADV_HUGEPAGE);
+            if mark() {
+                libc::madvise(aligned as *mut libc::c_void, len, libc::MADV_HUGEPAGE);
+            }
         }
         aligned as *mut u8
     }
@@ -163,6 +203,17 @@ unsafe impl GlobalAlloc for HugePageAlloc {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Only `0` turns huge pages off; the name read is [`ENV`]'s.
+    #[test]
+    fn only_zero_turns_huge_pages_off() {
+        assert!(wanted(None));
+        assert!(wanted(Some(b"1")));
+        assert!(wanted(Some(b"")));
+        assert!(wanted(Some(b"00")));
+        assert!(!wanted(Some(b"0")));
+        assert!(include_str!("huge_pages.rs").contains(&format!("c\"{ENV}\"")));
+    }
 
     /// Large blocks are 2 MiB-aligned, zeroed when asked, keep their bytes
     /// when grown or shrunk across the threshold and inside one mapping,
