@@ -377,7 +377,7 @@ fn rotate<R: Reg>(v: V<R>, n: V<R>) -> V<R> {
 struct Data<R: Reg> {
     f: Vec<Vec<S<R>>>,
 }
-const NIN: usize = 35;
+const NIN: usize = 36;
 const NOUT: usize = 24;
 
 #[inline(always)]
@@ -398,7 +398,7 @@ fn p<R: Reg>(f: &mut [Vec<S<R>>], a: usize, q: usize, v: S<R>) {
 }
 
 #[inline(never)]
-fn run<R: Reg>(inp: &Data<R>, out: &mut Data<R>, dt: f64) -> f64 {
+fn run<R: Reg>(inp: &Data<R>, out: &mut Data<R>, dt: f64, gap_given: bool) -> f64 {
     let f = &inp.f;
     let (dt, beta) = (S::<R>::sp(dt), S::<R>::sp(1.0));
     let zero = S::<R>::sp(0.0);
@@ -422,7 +422,13 @@ fn run<R: Reg>(inp: &Data<R>, out: &mut Data<R>, dt: f64) -> f64 {
         let d2 = d.n2();
         let dist = d2.sqrt();
         let n = d.sc(S::sp(1.0) / dist);
-        let gap = dist - ri - rj;
+        // The gap from the lanes, or (`gap_given`) as taken in f64 and
+        // rounded once, to tell its cancellation from the rest.
+        let gap = if gap_given {
+            g(f, 35, q)
+        } else {
+            dist - ri - rj
+        };
         let li = ri + S::sp(0.5) * gap;
         let lj = rj + S::sp(0.5) * gap;
         let w = wj.sc(lj) + wi.sc(li);
@@ -547,20 +553,31 @@ fn make<R: Reg>(packets: usize, rng: &mut Rng) -> (Data<R>, Data<R>) {
             }
             put(18, r);
             put(19, r);
-            // shear roughly in the plane, sizes so ~30 % slide
-            let s = 3.0 * rng.u();
-            for a in 20..23 {
-                put(a, (rng.u() - 0.5) * s);
+            // Held vectors (contact shear, bond shear force, bending moment)
+            // in last step's plane: the current one tilted by ~1e-3 rad, so
+            // the rotation takes its series (as in the bench, where the
+            // exact form almost never runs). Shear sizes so ~30 % slide.
+            let n = [ux / nn, uy / nn, uz / nn];
+            let mut in_plane = |size: f64| {
+                let size = size * rng.u();
+                let v = [rng.u() - 0.5, rng.u() - 0.5, rng.u() - 0.5];
+                let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+                let t = 1e-3 * (rng.u() - 0.5);
+                [0, 1, 2].map(|c| (v[c] - n[c] * vn + n[c] * t) * size)
+            };
+            let (shear, fs, mb) = (in_plane(3.0), in_plane(1e-3), in_plane(1e-3));
+            for c in 0..3 {
+                put(20 + c, shear[c]);
+                put(25 + c, fs[c]);
+                put(28 + c, mb[c]);
             }
             put(23, (rng.u() - 0.5) * 10.0);
             put(24, (rng.u() - 0.5) * 1e-4);
-            for a in 25..31 {
-                put(a, (rng.u() - 0.5) * 1e-3);
-            }
             put(31, r);
             put(32, 1e14);
             put(33, 0.4);
             put(34, 1e6);
+            put(35, dist - 2.0 * r);
         }
     }
     (
@@ -571,7 +588,7 @@ fn make<R: Reg>(packets: usize, rng: &mut Rng) -> (Data<R>, Data<R>) {
     )
 }
 
-fn time<R: Reg>(name: &str, pairs: usize, reps: usize) -> (f64, Vec<[f64; NOUT]>) {
+fn time<R: Reg>(name: &str, pairs: usize, reps: usize) -> (f64, [Vec<[f64; NOUT]>; 2]) {
     let mut rng = Rng(0x9E3779B97F4A7C15);
     let (inp, mut out) = make::<R>(pairs / R::N, &mut rng);
     let mut best = f64::MAX;
@@ -579,18 +596,26 @@ fn time<R: Reg>(name: &str, pairs: usize, reps: usize) -> (f64, Vec<[f64; NOUT]>
     for _ in 0..reps {
         let t = Instant::now();
         for _ in 0..200 {
-            sink += run(black_box(&inp), &mut out, black_box(8.9e-8));
+            sink += run(
+                black_box(&inp),
+                &mut out,
+                black_box(8.9e-8),
+                black_box(false),
+            );
         }
         let ns = t.elapsed().as_secs_f64() * 1e9 / (200 * pairs) as f64;
         best = best.min(ns);
     }
     println!("{name}: {best:.2} ns/pair (best of {reps}; {pairs} pairs in cache) sink {sink:.3e}");
     // One fresh pass, the outputs per pair (pair p = packet p / N, lane p % N).
-    let mut o2 = make::<R>(pairs / R::N, &mut Rng(0x9E3779B97F4A7C15)).1;
-    run(&inp, &mut o2, 8.9e-8);
-    let per = (0..pairs)
-        .map(|p| std::array::from_fn(|a| o2.f[a][p / R::N].0.get(p % R::N)))
-        .collect();
+    // Both ways of taking the gap.
+    let per = [false, true].map(|gap_given| {
+        let mut o2 = make::<R>(pairs / R::N, &mut Rng(0x9E3779B97F4A7C15)).1;
+        run(&inp, &mut o2, 8.9e-8, gap_given);
+        (0..pairs)
+            .map(|p| std::array::from_fn(|a| o2.f[a][p / R::N].0.get(p % R::N)))
+            .collect()
+    });
     (best, per)
 }
 
@@ -603,15 +628,17 @@ fn main() {
         // f32 against f64 on the same pairs: the largest error of the force
         // on the second particle relative to its size, of the bond normal
         // force relative to its own, and flags that disagree.
-        let (mut ef, mut en, mut flags) = (0.0f64, 0.0f64, 0);
-        for (x, y) in oa.iter().zip(&ob) {
-            let fmag = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
-            for c in 0..3 {
-                ef = ef.max((x[c] - y[c]).abs() / fmag);
+        for (k, how) in ["gap in the lanes", "gap from f64"].iter().enumerate() {
+            let (mut ef, mut en, mut flags) = (0.0f64, 0.0f64, 0);
+            for (x, y) in oa[k].iter().zip(&ob[k]) {
+                let fmag = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+                for c in 0..3 {
+                    ef = ef.max((x[c] - y[c]).abs() / fmag);
+                }
+                en = en.max((x[18] - y[18]).abs() / x[18].abs().max(1e-30));
+                flags += (x[21] != y[21]) as usize + (x[23] != y[23]) as usize;
             }
-            en = en.max((x[18] - y[18]).abs() / x[18].abs().max(1e-30));
-            flags += (x[21] != y[21]) as usize + (x[23] != y[23]) as usize;
+            println!("f32 vs f64, {how}: force {ef:.2e}, bond normal force {en:.2e} (largest relative), flags differing {flags} of {}", 2 * pairs);
         }
-        println!("f32 vs f64: force {ef:.2e}, bond normal force {en:.2e} (largest relative), flags differing {flags} of {}", 2 * pairs);
     }
 }
