@@ -164,6 +164,12 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                         p.field.replace('_', "-"),
                         p.message
                     )),
+                    // A malformed packing file, or particles that cannot
+                    // make the cylinder asked for: the user's input.
+                    e @ (frostrock_dem::DemError::Input { .. }
+                    | frostrock_dem::DemError::Impossible { .. }) => {
+                        AppError::BadInput(e.to_string())
+                    }
                     other => AppError::Failed(other.to_string()),
                 })?;
             if let Some(path) = write_packing {

@@ -1,5 +1,6 @@
 //! `frostrock stages` lists every kind with params, units, defaults and
-//! ranges; `frostrock plan` predicts exactly what a run would compute.
+//! ranges; `frostrock plan` predicts exactly what a run would compute;
+//! `frostrock bench dem` turns bad input away with exit code 2.
 
 mod common;
 
@@ -128,4 +129,34 @@ fn every_shipped_pipeline_plans() {
         assert!(n > 0, "{}: no nodes", f.display());
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `frostrock bench dem` on bad input: a missing packing file, a row that is
+/// not four numbers, a negative radius, an out-of-range count. Each exits
+/// with code 2 and a message naming the file and line or the option.
+#[test]
+fn bench_dem_rejects_bad_input_with_exit_code_2() {
+    let dir = scratch("bench-bad-input");
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_owned()
+    };
+    let word = write("word.xyzr", "0 0 0 1e-3\n0 0 abc 1e-3\n");
+    let negative = write("negative.xyzr", "0 0 0 -1e-3\n");
+    let missing = dir.join("missing.xyzr").to_str().unwrap().to_owned();
+    let cases: [(Vec<&str>, &str); 4] = [
+        (vec!["--packing", &missing], "cannot read"),
+        (vec!["--packing", &word], "word.xyzr` line 2"),
+        (vec!["--packing", &negative], "negative.xyzr` line 1"),
+        (vec!["--particles", "0"], "--particles: must lie in"),
+    ];
+    for (extra, expect) in cases {
+        let mut args = vec!["bench", "dem", "--steps", "5"];
+        args.extend(extra);
+        let out = frostrock(&dir, &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
 }
