@@ -160,7 +160,12 @@ impl PairLinks {
                 self.second_start[i + 1] as usize,
             );
             for &k in &self.second[a..b] {
-                super::prefetch::prefetch(&out[k as usize]);
+                // A 48 B output straddles two cache lines at half the pair
+                // indices (offsets 48 and 96 of every 192 B), so hint the
+                // line of its last f64 as well as its first.
+                let o = &out[k as usize];
+                super::prefetch::prefetch(o);
+                super::prefetch::prefetch(&o.torque_second.z);
             }
         }
     }
