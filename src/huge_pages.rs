@@ -40,8 +40,9 @@ fn mapped(layout: &Layout) -> bool {
     cfg!(target_os = "linux") && layout.size() >= LARGE && layout.align() <= HUGE_PAGE
 }
 
-/// The environment variable that turns the huge-page mark off (`0`).
-pub const ENV: &str = "FROSTROCK_HUGE_PAGES";
+/// The environment variable that turns the huge-page mark off (`0`), as
+/// the C string `getenv` takes.
+pub const ENV: &std::ffi::CStr = c"FROSTROCK_HUGE_PAGES";
 
 /// Whether a value of [`ENV`] asks for huge pages: anything but `0` (and
 /// no value) does.
@@ -56,7 +57,7 @@ fn mapping_len(size: usize) -> usize {
 
 #[cfg(target_os = "linux")]
 mod map {
-    use super::{mapping_len, wanted, HUGE_PAGE};
+    use super::{mapping_len, wanted, ENV, HUGE_PAGE};
     use std::ffi::CStr;
     use std::ptr::null_mut;
     use std::sync::atomic::{AtomicU8, Ordering};
@@ -75,7 +76,7 @@ mod map {
                 // SAFETY: a NUL-terminated name; the value, if any, is a C
                 // string owned by the environment, read at once.
                 let on = unsafe {
-                    let v = libc::getenv(c"FROSTROCK_HUGE_PAGES".as_ptr());
+                    let v = libc::getenv(ENV.as_ptr());
                     wanted((!v.is_null()).then(|| CStr::from_ptr(v).to_bytes()))
                 };
                 MARK.store(if on { 1 } else { 2 }, Ordering::Relaxed);
@@ -204,7 +205,7 @@ unsafe impl GlobalAlloc for HugePageAlloc {
 mod tests {
     use super::*;
 
-    /// Only `0` turns huge pages off; the name read is [`ENV`]'s.
+    /// Only `0` turns huge pages off.
     #[test]
     fn only_zero_turns_huge_pages_off() {
         assert!(wanted(None));
@@ -212,7 +213,6 @@ mod tests {
         assert!(wanted(Some(b"")));
         assert!(wanted(Some(b"00")));
         assert!(!wanted(Some(b"0")));
-        assert!(include_str!("huge_pages.rs").contains(&format!("c\"{ENV}\"")));
     }
 
     /// Large blocks are 2 MiB-aligned, zeroed when asked, keep their bytes

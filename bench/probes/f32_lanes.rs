@@ -5,7 +5,7 @@
 //! times that chain's arithmetic alone (pair geometry, the contact with the
 //! shear rotation and the Coulomb cap, the parallel bond with its two
 //! rotations and strength checks, the torques), on structure-of-arrays data
-//! already in L2, as four f64 lanes and as eight f32 lanes with the same
+//! already in the caches, as four f64 lanes and as eight f32 lanes with the same
 //! code and explicit AVX intrinsics. It then compares the two on the same
 //! pairs. It leaves out the gathers, transposes and stores of the real
 //! kernel, and it is not the product's physics (random data, fixed
@@ -620,7 +620,9 @@ fn time<R: Reg>(name: &str, pairs: usize, reps: usize) -> (f64, [Vec<[f64; NOUT]
 }
 
 fn main() {
-    let pairs = 2048; // ~2048 pairs x 35 inputs x 8 B = 570 KB (f64): L2
+    // 2,048 pairs x 36 inputs x 8 B = 590 KB of f64 inputs (L2 and L3);
+    // 1,024 pairs, all in L2, give the same ratio (2.13).
+    let pairs = 2048;
     for _ in 0..3 {
         let (a, oa) = time::<D4>("f64 x 4", pairs, 15);
         let (b, ob) = time::<F8>("f32 x 8", pairs, 15);
