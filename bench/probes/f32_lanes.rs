@@ -1,7 +1,11 @@
 //! Probe: what eight f32 lanes would give the DEM packet kernel.
 //!
-//! The packet kernel (`stages/dem/src/solver/pair_packet.rs`) is bound by
-//! its dependency chain (docs/dem-speed.md, sessions 10 and 11). This probe
+//! Sessions 10 and 11 read the packet kernel
+//! (`stages/dem/src/solver/pair_packet.rs`) as bound by its dependency
+//! chain. Session 12 built the eight-lane packet in the real kernel and
+//! refuted that: 1.08x in the cache at best, 0.83x at 65,004 particles
+//! (docs/dem-speed.md, "Session 12"). The probe's 2.2x holds for the chain
+//! alone, not for the kernel around it. This probe
 //! times that chain's arithmetic alone (pair geometry, the contact with the
 //! shear rotation and the Coulomb cap, the parallel bond with its two
 //! rotations and strength checks, the torques), on structure-of-arrays data
