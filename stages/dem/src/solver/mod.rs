@@ -17,6 +17,7 @@ pub mod integrate;
 mod integrate_avx2;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+mod live;
 pub mod mass_scaling;
 pub mod measure;
 pub mod neighbours;
@@ -33,6 +34,8 @@ pub mod walls;
 
 #[cfg(test)]
 mod balance_tests;
+#[cfg(all(test, target_arch = "x86_64"))]
+mod live_tests;
 #[cfg(test)]
 mod test_rng;
 
@@ -237,6 +240,11 @@ pub struct Solver {
     /// (which clears this and forces a rebuild); code that moves them
     /// otherwise must call `external_change`.
     moved2: Option<f64>,
+    /// The packet kernel's kept live-pair lists, one a chunk ([`live`]).
+    live: Vec<live::ChunkLive>,
+    /// Largest 2·(d + g) of any step since the Verlet list's build, m:
+    /// how far a pair's gap may have closed since ([`live`]).
+    reach_m: f64,
 }
 
 impl Solver {
@@ -288,6 +296,8 @@ impl Solver {
             dissipation: Dissipation::default(),
             stale: true,
             moved2: None,
+            live: Vec::new(),
+            reach_m: 0.0,
         };
         s.rebuild()?;
         if s.config.mass_scaling_gain > 1.0 {
@@ -331,6 +341,8 @@ impl Solver {
         let n = self.particles.len();
         let pairs = pairs::merge_bond_pairs(&self.verlet.pairs, &self.bonds.records);
         self.links = PairLinks::build(n, &pairs, &self.bonds.records);
+        self.live = vec![live::ChunkLive::default(); self.links.chunk_count()];
+        self.reach_m = 0.0;
         self.contacts.set_pairs(n, pairs);
         self.contacts
             .refresh_coefficients(&self.particles, &self.table);
@@ -372,15 +384,16 @@ impl Solver {
     /// One time step through all phases.
     pub fn step(&mut self) -> Result<(), DemError> {
         let t0 = Instant::now();
-        if self.stale
-            || self.wall_travel() >= 0.5 * self.config.skin_m
-            || self.verlet.needs_rebuild_moved(
-                self.moved2,
-                &self.particles.position_m,
-                &self.particles.radius_m,
-            )
-        {
+        let travel = self.verlet.travel(
+            self.moved2,
+            &self.particles.position_m,
+            &self.particles.radius_m,
+        );
+        let complete = travel.is_some_and(|t| self.verlet.holds(t));
+        if self.stale || self.wall_travel() >= 0.5 * self.config.skin_m || !complete {
             self.rebuild()?;
+        } else if let Some((d, g)) = travel {
+            self.reach_m = self.reach_m.max(2.0 * (d + g.max(0.0)));
         }
         let t1 = Instant::now();
         // NOTE: the stored velocity is v(t − Δt/2) = (x(t) − x(t − Δt))/Δt. On the
@@ -408,6 +421,11 @@ impl Solver {
                 beta: self.table.moment_contribution,
                 dt_s: dt_incr,
                 prefetch,
+                reference: Some((
+                    self.verlet.reference_positions(),
+                    self.verlet.reference_radii(),
+                )),
+                reach_m: self.reach_m,
             },
             pairs::PairState {
                 out: &mut c.out,
@@ -415,6 +433,7 @@ impl Solver {
                 shear: &mut c.shear_n,
                 normal: &mut c.normal_n,
                 records: &mut self.bonds.records,
+                live: &mut self.live,
             },
         );
         self.dissipation.friction_j += step.friction_j;
@@ -573,6 +592,13 @@ impl Solver {
     /// Number of Verlet list builds.
     pub fn rebuilds(&self) -> u64 {
         self.verlet.builds
+    }
+
+    /// Drop the packet kernel's kept live-pair lists, so the next step
+    /// rescans every chunk (for the test of the kept lists).
+    #[cfg(test)]
+    pub(crate) fn forget_live(&mut self) {
+        self.live.iter_mut().for_each(live::ChunkLive::forget);
     }
 
     /// Bond records (persistent state).

@@ -44,6 +44,11 @@ impl VerletList {
         &self.ref_position
     }
 
+    /// Radii at the last build, m.
+    pub fn reference_radii(&self) -> &[f64] {
+        &self.ref_radius
+    }
+
     /// [`Self::needs_rebuild`], with the largest squared displacement since
     /// the build, m², given when it is known (the integrate pass computes it
     /// from the same positions, [`super::integrate::IntegrateFlags::moved2_m2`]).
@@ -53,8 +58,23 @@ impl VerletList {
         position: &[Vec3],
         radius: &[f64],
     ) -> bool {
-        if self.ref_position.len() != position.len() {
-            return true;
+        match self.travel(moved2, position, radius) {
+            Some(t) => !self.holds(t),
+            None => true,
+        }
+    }
+
+    /// The largest centre displacement d, m, and radius growth g, m, since
+    /// the build, `moved2` being d² when known; None when never built for
+    /// this many particles.
+    pub fn travel(
+        &self,
+        moved2: Option<f64>,
+        position: &[Vec3],
+        radius: &[f64],
+    ) -> Option<(f64, f64)> {
+        if self.ref_position.len() != position.len() || self.ref_radius.len() != radius.len() {
+            return None;
         }
         let d = match moved2 {
             Some(m2) => m2,
@@ -64,7 +84,12 @@ impl VerletList {
         }
         .sqrt();
         let g = det_max(radius.len(), |i| radius[i] - self.ref_radius[i]);
-        2.0 * (d + g) >= self.skin_m || !d.is_finite()
+        Some((d, g))
+    }
+
+    /// True when the list is complete after travel `(d, g)` ([`Self::travel`]).
+    pub fn holds(&self, (d, g): (f64, f64)) -> bool {
+        2.0 * (d + g) < self.skin_m && d.is_finite()
     }
 
     /// Rebuild from the current state with a cell grid of cell size 2·R_max + s.

@@ -19,6 +19,7 @@
 use super::bonds::{BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, Kin};
 use super::lanes::{ends_inside, pairs as lane_pairs, rows, Idx4, F4, M4, V4};
+use super::live::{ScanInput, INTACT};
 use super::packet_store::{add_first, put_bond, put_contact, put_out};
 use super::pairs::{
     holds_force, one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut,
@@ -304,9 +305,6 @@ struct PairSlots<'a> {
     b0: usize,
 }
 
-/// Marks, in a live-pair entry ([`live_pairs`]), a pair with an intact bond.
-const INTACT: u32 = 1 << 31;
-
 impl PairSlots<'_> {
     /// The scalar law on the live pair `entry` ([`one_pair`]), adding its
     /// first-side share: for the pairs the packets do not take, with the
@@ -320,8 +318,11 @@ impl PairSlots<'_> {
     ) {
         let k = (entry & !INTACT) as usize;
         let b = cp.bond_of[k];
+        // The status is read again: a kept live list ([`super::live`]) may
+        // mark a bond whose status was set from outside the pass.
         let bond = match entry & INTACT != 0 {
-            true => Some((&mut self.recs[b as usize - self.b0], b)),
+            true => Some((&mut self.recs[b as usize - self.b0], b))
+                .filter(|(r, _)| r.status == BondStatus::Intact),
             false => None,
         };
         let coef = cp.coefficients.get(k);
@@ -348,49 +349,6 @@ impl PairSlots<'_> {
             *out = SideOut::default();
         }
     }
-}
-
-/// The chunk's pairs (chunk-local indices, in pair order, with [`INTACT`]
-/// set where the bond is intact) that carry or drop something this step:
-/// an intact bond, touching, or holding a force or shear spring from the
-/// last step (or, with a bond record, a bond output). The others would leave every value as it is
-/// ([`PairSlots::idle`] on a zero state), so the packets skip them.
-///
-/// The touching test has the packet's operations, so a pair is skipped only
-/// where the packet would find it not touching.
-#[inline(always)]
-fn live_pairs(
-    kin: &Kin,
-    ends: &[[u32; 2]],
-    bond_of: &[u32],
-    recs: &[BondRecord],
-    b0: usize,
-    st: &PairSlots,
-    hint: bool,
-) -> Vec<u32> {
-    assert!(ends.len() < INTACT as usize, "pair pass: chunk too large");
-    let mut live = Vec::with_capacity(ends.len());
-    for (k, (e, &b)) in ends.iter().zip(bond_of).enumerate() {
-        if hint {
-            if let Some(a) = ends.get(k + SECOND_AHEAD) {
-                prefetch(&kin.x[a[1] as usize]);
-            }
-        }
-        let has_record = b != NO_BOND;
-        let intact = has_record && recs[b as usize - b0].status == BondStatus::Intact;
-        let keep = intact
-            || {
-                let (i, j) = (e[0] as usize, e[1] as usize);
-                let d2 = (kin.x[j] - kin.x[i]).norm2();
-                let rr = kin.r[i] + kin.r[j];
-                d2 < rr * rr && d2 != 0.0
-            }
-            || holds_force(st.normal[k], st.shear[k], &st.out[k], has_record);
-        if keep {
-            live.push(k as u32 | if intact { INTACT } else { 0 });
-        }
-    }
-    live
 }
 
 /// How many pairs ahead the packet kernel prefetches the second particles'
@@ -455,7 +413,19 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let mu_t = F4::new([fac[0][1], fac[1][1], fac[2][1], 0.0]);
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
-    let live = live_pairs(&kin, pairs, bond_of, st.recs, b0, &st, inp.prefetch);
+    let live = ch.live.live(&ScanInput {
+        kin: &kin,
+        ends: pairs,
+        bond_of,
+        recs: st.recs,
+        b0,
+        normal: st.normal,
+        shear: st.shear,
+        out: st.out,
+        hint: inp.prefetch,
+        reference: inp.reference,
+        reach_m: inp.reach_m,
+    });
     // The bounds of [`ends_inside`]: first particles pa..pb ≤ n, all in u32.
     let (n, nf) = (kin.x.len(), st.first.len());
     let narrow = |v: usize| u32::try_from(v).expect("pair pass: over 2^32 particles");
@@ -470,6 +440,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         b0 + st.recs.len() <= inp.bond_kind.len().min(inp.stiffness.len()),
         "pair pass: the chunk's bonds outside the bond arrays"
     );
+    let mut stale_bond = false;
     let packets = live.chunks_exact(LANES);
     let tail = packets.remainder();
     for (q, packet) in packets.enumerate() {
@@ -541,14 +512,20 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
         let (rec, kind, stiff) = if intact_bits != 0 {
             let fill = bl[intact_bits.trailing_zeros() as usize] as usize;
             let b = each(|l| if intact_l[l] { bl[l] as usize } else { fill });
-            // SAFETY: intact bonds only (the assert after `live_pairs`).
-            unsafe {
+            // SAFETY: intact bonds only, whose records the chunk's scan
+            // indexed (checked) under the same links ([`super::live`]),
+            // within the bond arrays (the assert after the scan).
+            let r = unsafe {
                 (
                     each(|l| at(st.recs, b[l] - b0)),
                     Idx4::new(each(|l| *at(inp.bond_kind, b[l]) as u32 & 3)),
                     each(|l| *at(inp.stiffness, b[l])),
                 )
-            }
+            };
+            // A bond a kept list marks intact but whose status was set
+            // from outside: the scalar law, which reads the status.
+            stale_bond |= (0..LANES).any(|l| intact_l[l] && r.0[l].status != BondStatus::Intact);
+            r
         } else {
             (
                 [&none_rec; LANES],
@@ -580,7 +557,8 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             .or(held_shear.x.ne(zero))
             .or(held_shear.y.ne(zero))
             .or(held_shear.z.ne(zero));
-        let plain = active.bits() == 0xF
+        let plain = !stale_bond
+            && active.bits() == 0xF
             && bd.carries.bits() == intact.bits()
             && holds.and(touching.not()).bits() == 0;
         if !plain {
@@ -638,6 +616,10 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     // The last live pairs (fewer than four): the scalar law.
     for &e in tail {
         st.scalar_pair((&kin, inp, &cp), e, &mut acc);
+    }
+    drop(live);
+    if stale_bond || !acc.broken.is_empty() {
+        ch.live.forget();
     }
     acc
 }

@@ -19,6 +19,7 @@
 
 use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus, BondStrength};
 use super::contacts::{contact_open, contact_part, Coefficients, Kin, PairGeometry};
+use super::live::ChunkLive;
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -150,6 +151,11 @@ impl PairLinks {
         }
     }
 
+    /// Number of chunks.
+    pub fn chunk_count(&self) -> usize {
+        self.chunk_particle.len().saturating_sub(1)
+    }
+
     /// Hint that the second-side outputs of particle `i` will be gathered
     /// soon (they lie scattered over the pair list); no-op past the end.
     #[inline(always)]
@@ -219,6 +225,8 @@ pub struct PairState<'a> {
     pub normal: &'a mut [f64],
     /// Bond records.
     pub records: &'a mut [BondRecord],
+    /// Kept live-pair lists, one a chunk ([`super::live`]).
+    pub live: &'a mut [ChunkLive],
 }
 
 /// Constant inputs of the fused pass.
@@ -246,6 +254,11 @@ pub struct PairInput<'a> {
     /// Prefetch the second particles' kinematics (packet kernel; see
     /// [`super::prefetch`]).
     pub prefetch: bool,
+    /// The Verlet list's reference positions, m, and radii, m, for the
+    /// kept live lists' gap bounds (None: no pair is skipped untested).
+    pub reference: Option<(&'a [Vec3], &'a [f64])>,
+    /// Largest gap closure since that reference, m ([`super::live`]).
+    pub reach_m: f64,
 }
 
 /// One step of contacts and bonds over all pairs (see the module doc).
@@ -276,20 +289,29 @@ pub(super) fn split_chunks<'a>(links: &PairLinks, st: PairState<'a>) -> Vec<Chun
     let normals = split_at_bounds(st.normal, &pair_bounds);
     let recs = split_at_bounds(st.records, &links.chunk_bond);
     let firsts = split_at_bounds(st.first, &links.chunk_particle);
+    assert_eq!(
+        st.live.len(),
+        firsts.len(),
+        "pair pass: one kept live list a chunk"
+    );
     outs.into_iter()
         .zip(shears)
         .zip(normals)
         .zip(recs)
         .zip(firsts)
+        .zip(st.live.iter_mut())
         .enumerate()
-        .map(|(c, ((((out, shear), normal), recs), first))| Chunk {
-            c,
-            out,
-            shear,
-            normal,
-            recs,
-            first,
-        })
+        .map(
+            |(c, (((((out, shear), normal), recs), first), live))| Chunk {
+                c,
+                out,
+                shear,
+                normal,
+                recs,
+                first,
+                live,
+            },
+        )
         .collect()
 }
 
@@ -355,6 +377,8 @@ pub(super) struct Chunk<'a> {
     pub recs: &'a mut [BondRecord],
     /// First-side sums of the chunk's first particles.
     pub first: &'a mut [[Vec3; 2]],
+    /// The chunk's kept live-pair list (packet kernel).
+    pub live: &'a mut ChunkLive,
 }
 
 /// Run one chunk: the packet kernel ([`super::pair_packet`], four pairs a

@@ -21,6 +21,7 @@ fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) 
     let (mut out, mut shear, mut normal) = (c.out.clone(), c.shear_n.clone(), c.normal_n.clone());
     let mut recs = s.bonds.records.clone();
     let mut first = s.first.clone();
+    let mut live = vec![crate::solver::live::ChunkLive::default(); s.links.chunk_count()];
     let inp = PairInput {
         pairs: &c.pairs,
         coefficients: c.coefficients(),
@@ -33,6 +34,8 @@ fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) 
         beta: s.table.moment_contribution,
         dt_s: s.dt_s,
         prefetch: true,
+        reference: None,
+        reach_m: 0.0,
     };
     let st = PairState {
         out: &mut out,
@@ -40,6 +43,7 @@ fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) 
         shear: &mut shear,
         normal: &mut normal,
         records: &mut recs,
+        live: &mut live,
     };
     let mut bits = Vec::new();
     let (mut broken, mut friction_j) = (0, 0.0);

@@ -1,0 +1,214 @@
+//! The kept live-pair lists ([`super::live`]) against a rescan at every
+//! step: the same bits, step after step, through breaking bonds, contacts
+//! that come and go, pairs skipped by the gap bound and Verlet rebuilds.
+
+use super::bonds::{BondRecord, BondStatus};
+use super::{Solver, SolverConfig};
+use crate::material::MaterialParams;
+use crate::particles::{ParticleSet, Phase};
+use crate::vec3::Vec3;
+
+/// A 12³ lattice, bonded along y and z, touching along x and y and 0.03 mm
+/// apart along z, with random velocities of about 2 m/s (pairs close and
+/// open, bonds break).
+fn lattice() -> Solver {
+    let mut p = ParticleSet::default();
+    let mut rng = super::test_rng::Lcg(11);
+    let mut rnd = || rng.next() - 0.5;
+    let n = 12;
+    let mut bonds = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let x = Vec3::new(i as f64 * 1.998e-3, j as f64 * 1.998e-3, k as f64 * 2.03e-3);
+                p.push(
+                    x + Vec3::new(rnd(), rnd(), rnd()) * 2e-6,
+                    1e-3,
+                    2600.0,
+                    Phase::Rock,
+                    293.15,
+                );
+                let id = ((i * n + j) * n + k) as u32;
+                if k + 1 < n {
+                    bonds.push(BondRecord::new(id, id + 1));
+                }
+                if j + 1 < n {
+                    bonds.push(BondRecord::new(id, id + n as u32));
+                }
+            }
+        }
+    }
+    for v in p.velocity_m_per_s.iter_mut() {
+        *v = Vec3::new(rnd(), rnd(), rnd()) * 0.4;
+    }
+    let mut m = MaterialParams::default();
+    m.rock_rock.bond_tensile_strength_mpa = 5.0;
+    let cfg = SolverConfig::for_particles(&p);
+    Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap()
+}
+
+/// Every value a step writes, as bits.
+fn state_bits(s: &Solver) -> Vec<u64> {
+    let v3 = |v: &Vec3| [v.x, v.y, v.z].map(f64::to_bits);
+    let p = &s.particles;
+    let mut bits: Vec<u64> = [
+        &p.position_m,
+        &p.velocity_m_per_s,
+        &p.angular_velocity_rad_per_s,
+    ]
+    .iter()
+    .flat_map(|a| a.iter().flat_map(v3))
+    .collect();
+    let c = &s.contacts;
+    bits.extend(c.shear_n.iter().flat_map(v3));
+    bits.extend(c.normal_n.iter().map(|f| f.to_bits()));
+    bits.extend(
+        c.out
+            .iter()
+            .flat_map(|o| v3(&o.force_n).into_iter().chain(v3(&o.torque_second))),
+    );
+    for r in &s.bonds.records {
+        bits.extend([r.normal_force_n, r.twist_moment_n_m].map(f64::to_bits));
+        bits.extend(
+            v3(&r.shear_force_n)
+                .into_iter()
+                .chain(v3(&r.bending_moment_n_m)),
+        );
+        bits.push(r.status as u64);
+    }
+    bits.push(s.dissipation.friction_j.to_bits());
+    bits.push(s.dissipation.broken_bond_j.to_bits());
+    bits
+}
+
+#[test]
+fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
+    if super::pairs::pair_kernel() != super::pairs::PairKernel::PacketAvx2 {
+        eprintln!("no packet kernel on this CPU: the kept lists are not used");
+        return;
+    }
+    let (mut kept, mut fresh) = (lattice(), lattice());
+    let (mut skipped, mut fewer, mut closed) = (0, 0, 0.0f64);
+    let mut last = usize::MAX;
+    let mut kept_chunks = 0;
+    for step in 0..400 {
+        // Pairs the gap bound lets the kept lists skip untested this step
+        // (the reach of the step is the last one's or more).
+        let now: usize = kept.live.iter().map(|l| l.skipped(kept.reach_m)).sum();
+        skipped += now;
+        fewer += (now < last && last != usize::MAX && now > 0) as usize;
+        last = now;
+        // Statuses set from outside the pass, as a user of the pub
+        // records may: intact bonds broken, broken ones made intact.
+        if step == 150 || step == 250 {
+            for s in [&mut kept, &mut fresh] {
+                let recs = &mut s.bonds.records;
+                for b in (0..recs.len()).step_by(97) {
+                    recs[b].status = match (step, recs[b].status) {
+                        (150, BondStatus::Intact) => BondStatus::BrokenShear,
+                        (250, BondStatus::BrokenTensile) => BondStatus::Intact,
+                        (_, st) => st,
+                    };
+                }
+            }
+        }
+        kept_chunks += kept.live.iter().filter(|l| l.is_kept()).count();
+        fresh.forget_live();
+        kept.step().unwrap();
+        fresh.step().unwrap();
+        assert!(
+            state_bits(&kept) == state_bits(&fresh),
+            "kept lists and rescans differ after step {step}"
+        );
+        closed = closed.max(kept.reach_m);
+    }
+    let broken = kept
+        .bonds
+        .records
+        .iter()
+        .filter(|r| r.status != BondStatus::Intact)
+        .count();
+    let rebuilds = kept.rebuilds();
+    eprintln!(
+        "400 steps: {broken} bonds broken, {rebuilds} Verlet builds, gap closure up to {closed:.3e} m, {skipped} pair-steps skipped untested, {fewer} steps on which fewer were skipped than on the last, {kept_chunks} of {} chunk-steps from kept lists",
+        400 * kept.live.len()
+    );
+    assert!(
+        kept_chunks > 100 * kept.live.len(),
+        "the kept lists serve most steps"
+    );
+    assert!(broken > 0, "bonds break");
+}
+
+/// Pairs closing head-on, each particle moving as far as the fastest one,
+/// so a gap closes by exactly the bound's 2·d: the tightest case of the
+/// gap bound. Every pair must touch at the step a rescan finds it touching.
+#[test]
+fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
+    if super::pairs::pair_kernel() != super::pairs::PairKernel::PacketAvx2 {
+        eprintln!("no packet kernel on this CPU: the kept lists are not used");
+        return;
+    }
+    let scene = || {
+        let mut p = ParticleSet::default();
+        let skin = SolverConfig::for_particles(&{
+            let mut q = ParticleSet::default();
+            q.push(Vec3::ZERO, 1e-3, 2600.0, Phase::Rock, 293.15);
+            q
+        })
+        .skin_m;
+        for k in 0..12 {
+            let gap = (0.15 + 0.07 * k as f64) * skin;
+            let y = k as f64 * 5e-3;
+            for (x, v) in [(-1e-3 - 0.5 * gap, 3.0), (1e-3 + 0.5 * gap, -3.0)] {
+                p.push(Vec3::new(x, y, 0.0), 1e-3, 2600.0, Phase::Rock, 293.15);
+                let i = p.len() - 1;
+                p.velocity_m_per_s[i] = Vec3::new(v, 0.0, 0.0);
+            }
+        }
+        let cfg = SolverConfig::for_particles(&p);
+        Solver::new(
+            p,
+            Vec::new(),
+            Vec::new(),
+            MaterialParams::default(),
+            0.0,
+            cfg,
+        )
+        .unwrap()
+    };
+    let (mut kept, mut fresh) = (scene(), scene());
+    let mut first_touch = [None; 12];
+    let (mut skipped, mut fewer, mut last) = (0, 0, usize::MAX);
+    for step in 0..300 {
+        let now: usize = kept.live.iter().map(|l| l.skipped(kept.reach_m)).sum();
+        skipped += now;
+        fewer += (now < last && last != usize::MAX && now > 0) as usize;
+        last = now;
+        fresh.forget_live();
+        kept.step().unwrap();
+        fresh.step().unwrap();
+        assert!(
+            state_bits(&kept) == state_bits(&fresh),
+            "kept lists and rescans differ after step {step}"
+        );
+        let x = &kept.particles.position_m;
+        for (k, t) in first_touch.iter_mut().enumerate() {
+            if t.is_none() && (x[2 * k + 1] - x[2 * k]).norm() < 2e-3 {
+                *t = Some(step);
+            }
+        }
+    }
+    let rebuilds = kept.rebuilds();
+    eprintln!("contacts began at steps {first_touch:?}; {rebuilds} Verlet builds, {skipped} pair-steps skipped untested, {fewer} steps on which fewer were skipped than on the last");
+    assert!(rebuilds > 1, "the Verlet list is rebuilt");
+    assert!(skipped > 0, "the gap bound skips pairs");
+    assert!(
+        fewer > 0,
+        "pairs move from skipped to tested as gaps may close"
+    );
+    assert!(
+        first_touch.iter().flatten().count() >= 8,
+        "most pairs come into contact"
+    );
+}
