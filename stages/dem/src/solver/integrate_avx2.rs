@@ -96,26 +96,42 @@ pub(super) unsafe fn advance_chunk(sh: &Shared, ch: ChunkState) -> IntegrateFlag
     let (links, outs) = (inp.pairs.0, inp.pairs.1);
     let mut acc = IntegrateFlags::default();
     let ChunkState { base, x, v, w } = ch;
-    for (k, ((x, v), w)) in x.iter_mut().zip(v.iter_mut()).zip(w.iter_mut()).enumerate() {
+    // The chunk's slices of the per-particle inputs, walked with its
+    // particles (no index checks in the loop).
+    let n = x.len();
+    let part = base..base + n;
+    let per_particle = sh.mass[part.clone()]
+        .iter()
+        .zip(&sh.mfac[part.clone()])
+        .zip(&sh.rref[part.clone()])
+        .zip(&sh.ext[part.clone()])
+        .zip(&sh.firsts[part.clone()])
+        .zip(links.second_start[base..base + n + 1].windows(2));
+    let xref = sh.xref.map(|r| &r[part]);
+    for (k, (((x, v), w), (((((mass, mfac), rref), ext), first), run))) in x
+        .iter_mut()
+        .zip(v.iter_mut())
+        .zip(w.iter_mut())
+        .zip(per_particle)
+        .enumerate()
+    {
         let i = base + k;
         if inp.prefetch {
             links.prefetch_second(outs, i + GATHER_AHEAD);
         }
         // The gather of `PairLinks::gather`: second-side outputs in pair
         // order, then the first-side sums.
-        let mut fr = load(&sh.ext[i]);
+        let mut fr = load(ext);
         let mut tr = _mm256_setzero_pd();
-        let s = &links.second[links.second_start[i] as usize..links.second_start[i + 1] as usize];
-        for &q in s {
+        for &q in &links.second[run[0] as usize..run[1] as usize] {
             let o = &outs[q as usize];
             fr = _mm256_add_pd(fr, load(&o.force_n));
             tr = _mm256_add_pd(tr, load(&o.torque_second));
         }
-        let first = &sh.firsts[i];
         fr = _mm256_add_pd(fr, load(&first[0]));
         tr = _mm256_add_pd(tr, load(&first[1]));
-        let m = sh.mass[i] * sh.mfac[i];
-        let inertia = 0.4 * m * sh.rref[i] * sh.rref[i];
+        let m = mass * mfac;
+        let inertia = 0.4 * m * rref * rref;
         let (v0, w0) = (load(v), load(w));
         let fd = damping(fr, v0, neg_alpha);
         let td = damping(tr, w0, neg_alpha);
@@ -141,8 +157,8 @@ pub(super) unsafe fn advance_chunk(sh: &Shared, ch: ChunkState) -> IntegrateFlag
             _mm256_cmp_pd::<_CMP_LT_OQ>(x1, lo),
             _mm256_cmp_pd::<_CMP_GT_OQ>(x1, hi),
         ));
-        if let Some(r) = sh.xref {
-            let d = _mm256_sub_pd(x1, load(&r[i]));
+        if let Some(r) = xref {
+            let d = _mm256_sub_pd(x1, load(&r[k]));
             acc.moved2_m2 = acc.moved2_m2.max(dot(d, d));
         }
     }
