@@ -2,49 +2,40 @@
 //! step: the same bits, step after step, through breaking bonds, contacts
 //! that come and go, pairs skipped by the gap bound and Verlet rebuilds.
 
-use super::bonds::{BondRecord, BondStatus};
+use super::bonds::BondStatus;
 use super::{Solver, SolverConfig};
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;
 
-/// A 12³ lattice, bonded along y and z, touching along x and y and 0.03 mm
-/// apart along z, with random velocities of about 2 m/s (pairs close and
-/// open, bonds break).
+/// A 12³ lattice ([`super::test_scenes::bonded_lattice`]), touching along
+/// x and y and 0.03 mm apart along z, with random velocities of up to
+/// ~0.3 m/s (contacts come and go, bonds break, and the kept lists serve
+/// most steps).
 fn lattice() -> Solver {
-    let mut p = ParticleSet::default();
-    let mut rng = super::test_rng::Lcg(11);
-    let mut rnd = || rng.next() - 0.5;
-    let n = 12;
-    let mut bonds = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            for k in 0..n {
-                let x = Vec3::new(i as f64 * 1.998e-3, j as f64 * 1.998e-3, k as f64 * 2.03e-3);
-                p.push(
-                    x + Vec3::new(rnd(), rnd(), rnd()) * 2e-6,
-                    1e-3,
-                    2600.0,
-                    Phase::Rock,
-                    293.15,
-                );
-                let id = ((i * n + j) * n + k) as u32;
-                if k + 1 < n {
-                    bonds.push(BondRecord::new(id, id + 1));
-                }
-                if j + 1 < n {
-                    bonds.push(BondRecord::new(id, id + n as u32));
-                }
-            }
-        }
+    super::test_scenes::bonded_lattice(12, 1.998e-3, 2e-6, 0.4, 11)
+}
+
+/// How many pairs the kept lists skip untested, step after step.
+#[derive(Default)]
+struct SkipTally {
+    /// Pair-steps skipped untested.
+    skipped: usize,
+    /// Steps on which fewer were skipped than on the last (but some).
+    fewer: usize,
+    /// Skipped on the last step counted.
+    last: Option<usize>,
+}
+
+impl SkipTally {
+    /// Count the pairs `s`'s next step skips (its reach is the last step's
+    /// or more).
+    fn count(&mut self, s: &Solver) {
+        let now: usize = s.live.iter().map(|l| l.skipped(s.reach_m)).sum();
+        self.skipped += now;
+        self.fewer += self.last.is_some_and(|last| now < last && now > 0) as usize;
+        self.last = Some(now);
     }
-    for v in p.velocity_m_per_s.iter_mut() {
-        *v = Vec3::new(rnd(), rnd(), rnd()) * 0.4;
-    }
-    let mut m = MaterialParams::default();
-    m.rock_rock.bond_tensile_strength_mpa = 5.0;
-    let cfg = SolverConfig::for_particles(&p);
-    Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap()
 }
 
 /// Every value a step writes, as bits.
@@ -88,16 +79,10 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
         return;
     }
     let (mut kept, mut fresh) = (lattice(), lattice());
-    let (mut skipped, mut fewer, mut closed) = (0, 0, 0.0f64);
-    let mut last = usize::MAX;
+    let (mut tally, mut closed) = (SkipTally::default(), 0.0f64);
     let mut kept_chunks = 0;
     for step in 0..400 {
-        // Pairs the gap bound lets the kept lists skip untested this step
-        // (the reach of the step is the last one's or more).
-        let now: usize = kept.live.iter().map(|l| l.skipped(kept.reach_m)).sum();
-        skipped += now;
-        fewer += (now < last && last != usize::MAX && now > 0) as usize;
-        last = now;
+        tally.count(&kept);
         // Statuses set from outside the pass, as a user of the pub
         // records may: intact bonds broken, broken ones made intact.
         if step == 150 || step == 250 {
@@ -130,7 +115,9 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
         .count();
     let rebuilds = kept.rebuilds();
     eprintln!(
-        "400 steps: {broken} bonds broken, {rebuilds} Verlet builds, gap closure up to {closed:.3e} m, {skipped} pair-steps skipped untested, {fewer} steps on which fewer were skipped than on the last, {kept_chunks} of {} chunk-steps from kept lists",
+        "400 steps: {broken} bonds broken, {rebuilds} Verlet builds, gap closure up to {closed:.3e} m, {} pair-steps skipped untested, {} steps on which fewer were skipped than on the last, {kept_chunks} of {} chunk-steps from kept lists",
+        tally.skipped,
+        tally.fewer,
         400 * kept.live.len()
     );
     assert!(
@@ -179,12 +166,9 @@ fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
     };
     let (mut kept, mut fresh) = (scene(), scene());
     let mut first_touch = [None; 12];
-    let (mut skipped, mut fewer, mut last) = (0, 0, usize::MAX);
+    let mut tally = SkipTally::default();
     for step in 0..300 {
-        let now: usize = kept.live.iter().map(|l| l.skipped(kept.reach_m)).sum();
-        skipped += now;
-        fewer += (now < last && last != usize::MAX && now > 0) as usize;
-        last = now;
+        tally.count(&kept);
         fresh.forget_live();
         kept.step().unwrap();
         fresh.step().unwrap();
@@ -200,11 +184,11 @@ fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
         }
     }
     let rebuilds = kept.rebuilds();
-    eprintln!("contacts began at steps {first_touch:?}; {rebuilds} Verlet builds, {skipped} pair-steps skipped untested, {fewer} steps on which fewer were skipped than on the last");
+    eprintln!("contacts began at steps {first_touch:?}; {rebuilds} Verlet builds, {} pair-steps skipped untested, {} steps on which fewer were skipped than on the last", tally.skipped, tally.fewer);
     assert!(rebuilds > 1, "the Verlet list is rebuilt");
-    assert!(skipped > 0, "the gap bound skips pairs");
+    assert!(tally.skipped > 0, "the gap bound skips pairs");
     assert!(
-        fewer > 0,
+        tally.fewer > 0,
         "pairs move from skipped to tested as gaps may close"
     );
     assert!(

@@ -38,6 +38,8 @@ mod balance_tests;
 mod live_tests;
 #[cfg(test)]
 mod test_rng;
+#[cfg(test)]
+mod test_scenes;
 
 use crate::error::DemError;
 use crate::material::{MaterialParams, PairTable};

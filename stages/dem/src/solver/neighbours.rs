@@ -36,7 +36,9 @@ impl VerletList {
 
     /// True when the list may be incomplete (see the module rule) or was never built.
     pub fn needs_rebuild(&self, position: &[Vec3], radius: &[f64]) -> bool {
-        self.needs_rebuild_moved(None, position, radius)
+        !self
+            .travel(None, position, radius)
+            .is_some_and(|t| self.holds(t))
     }
 
     /// Positions at the last build, m.
@@ -49,24 +51,11 @@ impl VerletList {
         &self.ref_radius
     }
 
-    /// [`Self::needs_rebuild`], with the largest squared displacement since
-    /// the build, m², given when it is known (the integrate pass computes it
-    /// from the same positions, [`super::integrate::IntegrateFlags::moved2_m2`]).
-    pub fn needs_rebuild_moved(
-        &self,
-        moved2: Option<f64>,
-        position: &[Vec3],
-        radius: &[f64],
-    ) -> bool {
-        match self.travel(moved2, position, radius) {
-            Some(t) => !self.holds(t),
-            None => true,
-        }
-    }
-
     /// The largest centre displacement d, m, and radius growth g, m, since
-    /// the build, `moved2` being d² when known; None when never built for
-    /// this many particles.
+    /// the build, `moved2` being d² when known (the integrate pass computes
+    /// it from the same positions,
+    /// [`super::integrate::IntegrateFlags::moved2_m2`]); None when never
+    /// built for this many particles.
     pub fn travel(
         &self,
         moved2: Option<f64>,

@@ -2,9 +2,7 @@
 //! `pairs`, kept in its own file).
 
 use super::*;
-use crate::material::MaterialParams;
-use crate::particles::Phase;
-use crate::solver::{Solver, SolverConfig};
+use crate::solver::Solver;
 
 /// What one pass over all chunks wrote, as bits, with the number of
 /// bonds that broke and the friction loss.
@@ -87,40 +85,8 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
         eprintln!("no AVX2 on this CPU: only the generic path exists");
         return;
     }
-    let mut p = ParticleSet::default();
-    let mut rng = crate::solver::test_rng::Lcg(7);
-    let mut rnd = || rng.next() - 0.5;
-    let n = 14;
-    let mut bonds = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            for k in 0..n {
-                // Touching along x and y, 0.03 mm apart (bonded, open) along z.
-                let x = Vec3::new(i as f64 * 1.95e-3, j as f64 * 1.95e-3, k as f64 * 2.03e-3);
-                p.push(
-                    x + Vec3::new(rnd(), rnd(), rnd()) * 4e-5,
-                    1e-3,
-                    2600.0,
-                    Phase::Rock,
-                    293.15,
-                );
-                let id = ((i * n + j) * n + k) as u32;
-                if k + 1 < n {
-                    bonds.push(BondRecord::new(id, id + 1));
-                }
-                if j + 1 < n {
-                    bonds.push(BondRecord::new(id, id + n as u32));
-                }
-            }
-        }
-    }
-    for v in p.velocity_m_per_s.iter_mut() {
-        *v = Vec3::new(rnd(), rnd(), rnd()) * 2.0;
-    }
-    let mut m = MaterialParams::default();
-    m.rock_rock.bond_tensile_strength_mpa = 5.0;
-    let cfg = SolverConfig::for_particles(&p);
-    let mut s = Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap();
+    // Touching along x and y, 0.03 mm apart (bonded, open) along z.
+    let mut s = crate::solver::test_scenes::bonded_lattice(14, 1.95e-3, 4e-5, 2.0, 7);
     assert!(s.links.chunk_particle.len() > 3, "several chunks");
     // Compare one pass of both kernels at several points of a run in
     // which bonds break, contacts slide and bonded pairs open.
