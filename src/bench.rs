@@ -28,14 +28,19 @@ pub enum BenchCommand {
     },
     /// DEM solver speed: a bonded cylinder of N particles (the brief's radii and
     /// bond parameters), or a packing file of `x y z r` rows in metres, timed
-    /// over S steps of the full solver; prints particle_steps_per_s.
+    /// over S steps of the full solver, R runs from the same start; prints the
+    /// median run's particle_steps_per_s, every run's, and the final state's
+    /// digest (the same at any thread count).
     Dem {
         /// Target particle count (ignored with --packing).
         #[arg(long, default_value_t = 8_700)]
         particles: u64,
-        /// Timed steps.
+        /// Timed steps of each run.
         #[arg(long, default_value_t = 2_000)]
         steps: u64,
+        /// Timed runs, each from the same start; the median run is reported.
+        #[arg(long, default_value_t = frostrock_dem::bench::DEFAULT_BENCH_RUNS)]
+        runs: u64,
         /// Worker threads (default: all cores).
         #[arg(short = 'j', long = "jobs", default_value_t = 0)]
         jobs: usize,
@@ -125,6 +130,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
         BenchCommand::Dem {
             particles,
             steps,
+            runs,
             jobs,
             packing,
             seed,
@@ -134,6 +140,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
             let params = frostrock_dem::BenchParams {
                 particles,
                 steps,
+                runs,
                 ..Default::default()
             };
             let bytes = match &packing {
@@ -196,11 +203,23 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
             } else {
                 let p = &report.phase_times;
                 let total = p.total_s().max(1e-12);
+                let each: Vec<String> = report
+                    .run_particle_steps_per_s
+                    .iter()
+                    .map(|r| format!("{r:.3e}"))
+                    .collect();
                 println!(
-                    "DEM: {} particles, {} bonds, {} steps on {} threads: {:.3} s wall, particle_steps_per_s = {:.3e}\n  phases: neighbours {:.0} %, contacts {:.0} %, bonds {:.0} %, walls {:.0} %, thermal {:.0} %, integrate {:.0} %; pair kernel {}",
-                    report.particles, report.bonds, report.steps, report.threads, report.wall_s, report.particle_steps_per_s,
-                    100.0 * p.neighbours_s / total, 100.0 * p.contacts_s / total, 100.0 * p.bonds_s / total, 100.0 * p.walls_s / total, 100.0 * p.thermal_s / total, 100.0 * p.integrate_s / total, report.pair_kernel
+                    "DEM: {} particles, {} bonds, {} steps on {} threads, median of {} runs: {:.3} s wall, particle_steps_per_s = {:.3e}\n  runs: {}\n  phases: neighbours {:.0} %, contacts {:.0} %, bonds {:.0} %, walls {:.0} %, thermal {:.0} %, integrate {:.0} %; pair kernel {}\n  final state blake3 {}",
+                    report.particles, report.bonds, report.steps, report.threads, report.runs, report.wall_s, report.particle_steps_per_s,
+                    each.join(" "),
+                    100.0 * p.neighbours_s / total, 100.0 * p.contacts_s / total, 100.0 * p.bonds_s / total, 100.0 * p.walls_s / total, 100.0 * p.thermal_s / total, 100.0 * p.integrate_s / total, report.pair_kernel,
+                    report.state_blake3
                 );
+            }
+            if !report.runs_bit_identical {
+                return Err(AppError::Failed(
+                    "bench dem: the runs ended in different states from the same start (a determinism bug; please report it with this command)".into(),
+                ));
             }
             Ok(())
         }

@@ -1,6 +1,7 @@
 //! `frostrock stages` lists every kind with params, units, defaults and
 //! ranges; `frostrock plan` predicts exactly what a run would compute;
-//! `frostrock bench dem` turns bad input away with exit code 2.
+//! `frostrock bench dem` turns bad input away with exit code 2, quotes the
+//! median of its runs and gives one final-state digest at any thread count.
 
 mod common;
 
@@ -145,11 +146,12 @@ fn bench_dem_rejects_bad_input_with_exit_code_2() {
     let word = write("word.xyzr", "0 0 0 1e-3\n0 0 abc 1e-3\n");
     let negative = write("negative.xyzr", "0 0 0 -1e-3\n");
     let missing = dir.join("missing.xyzr").to_str().unwrap().to_owned();
-    let cases: [(Vec<&str>, &str); 4] = [
+    let cases: [(Vec<&str>, &str); 5] = [
         (vec!["--packing", &missing], "cannot read"),
         (vec!["--packing", &word], "word.xyzr` line 2"),
         (vec!["--packing", &negative], "negative.xyzr` line 1"),
         (vec!["--particles", "0"], "--particles: must lie in"),
+        (vec!["--runs", "0"], "--runs: must lie in [1, 1000], got 0"),
     ];
     for (extra, expect) in cases {
         let mut args = vec!["bench", "dem", "--steps", "5"];
@@ -158,5 +160,49 @@ fn bench_dem_rejects_bad_input_with_exit_code_2() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn bench_dem_quotes_the_median_run_and_one_final_state_at_any_thread_count() {
+    let dir = scratch("bench-dem-runs");
+    let bench = |threads: &str| {
+        let args = [
+            "bench",
+            "dem",
+            "--particles",
+            "500",
+            "--steps",
+            "20",
+            "--runs",
+            "3",
+            "-j",
+            threads,
+            "--json",
+        ];
+        let out = frostrock(&dir, &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("JSON on stdout")
+    };
+    let one = bench("1");
+    assert_eq!(one["runs"], 3);
+    let mut rates: Vec<f64> = one["run_particle_steps_per_s"]
+        .as_array()
+        .expect("the runs' rates")
+        .iter()
+        .map(|r| r.as_f64().unwrap())
+        .collect();
+    assert_eq!(rates.len(), 3);
+    rates.sort_by(f64::total_cmp);
+    assert_eq!(one["particle_steps_per_s"].as_f64(), Some(rates[1]));
+    assert_eq!(one["runs_bit_identical"], true);
+    let digest = one["state_blake3"].as_str().unwrap().to_owned();
+    assert_eq!(digest.len(), 64);
+    for threads in ["2", "4"] {
+        assert_eq!(
+            bench(threads)["state_blake3"].as_str(),
+            Some(digest.as_str())
+        );
     }
 }

@@ -37,11 +37,15 @@ fn scalar_and_vector_kernels_give_the_same_artifacts() {
         "5",
         "--json",
     ];
-    let kernel = |scalar| run(&dir, &bench, scalar)["pair_kernel"].clone();
-    assert_eq!(kernel(true), "scalar");
-    if kernel(false) != "packet-avx2" {
+    let (scalar_bench, vector_bench) = (run(&dir, &bench, true), run(&dir, &bench, false));
+    assert_eq!(scalar_bench["pair_kernel"], "scalar");
+    if vector_bench["pair_kernel"] != "packet-avx2" {
         eprintln!("no AVX2 on this CPU: both runs take the scalar forms");
     }
+    // The bench's loaded specimen ends in the same state, bit for bit.
+    let digest = |v: &serde_json::Value| v["state_blake3"].as_str().unwrap().to_owned();
+    assert_eq!(digest(&scalar_bench).len(), 64);
+    assert_eq!(digest(&scalar_bench), digest(&vector_bench));
     let file = root().join("tests/data/dem-kernels.toml");
     let f = file.to_str().unwrap();
     let report = |scalar: bool| {

@@ -15,7 +15,7 @@ fr=${FROSTROCK:-$(command -v frostrock || echo "$here/../../target/release/frost
 work=$(mktemp -d)
 for s in "$a" "$b"; do
   valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file="$work/cg.$s" \
-    "$fr" bench dem --packing "$packing" --steps "$s" -j "$threads" --json > "$work/run.$s.json" 2> "$work/vg.$s.log"
+    "$fr" bench dem --packing "$packing" --steps "$s" --runs 1 -j "$threads" --json > "$work/run.$s.json" 2> "$work/vg.$s.log"
 done
 python3 "$here/split.py" "$work/cg.$a" "$work/cg.$b" "$work/run.$b.json" $((b - a))
 rm -rf "$work"

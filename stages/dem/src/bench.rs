@@ -1,6 +1,8 @@
 //! The solver benchmark behind `frostrock bench dem`: a bonded cylinder of
 //! about N particles (the brief's radii and bond parameters) or a given
-//! `x y z r` packing, loaded by platens, timed over S steps of the full solver.
+//! `x y z r` packing, loaded by platens, timed over S steps of the full solver,
+//! R times from the same start; the report gives the median run, every
+//! run's rate, and a digest of the final state that every run must share.
 
 use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
@@ -19,6 +21,8 @@ use std::time::Instant;
 pub const DEFAULT_BENCH_PARTICLES: u64 = 8_700;
 /// Default timed steps.
 pub const DEFAULT_BENCH_STEPS: u64 = 2_000;
+/// Default timed runs (the report quotes the median run).
+pub const DEFAULT_BENCH_RUNS: u64 = 3;
 /// Bonding rule of a given packing: centre distance ≤ this × (R1 + R2).
 pub const PACKING_BOND_FACTOR: f64 = 1.01;
 
@@ -35,6 +39,9 @@ pub struct BenchParams {
     /// Axial strain rate of the platens during the timed steps, 1/s. Range [0, 100].
     #[schemars(range(min = 0.0, max = 100.0))]
     pub strain_rate_per_s: f64,
+    /// Timed runs, each from the same start (the specimen built once). Range [1, 1000].
+    #[schemars(range(min = 1, max = 1000))]
+    pub runs: u64,
 }
 
 impl Default for BenchParams {
@@ -43,6 +50,7 @@ impl Default for BenchParams {
             particles: DEFAULT_BENCH_PARTICLES,
             steps: DEFAULT_BENCH_STEPS,
             strain_rate_per_s: 1.0,
+            runs: DEFAULT_BENCH_RUNS,
         }
     }
 }
@@ -62,26 +70,39 @@ impl BenchParams {
                 format!("must lie in [1, 100000000], got {}", self.steps),
             ));
         }
+        if !(1..=1000).contains(&self.runs) {
+            return Err(ParamError::new(
+                "runs",
+                format!("must lie in [1, 1000], got {}", self.runs),
+            ));
+        }
         check_range("strain_rate_per_s", self.strain_rate_per_s, 0.0, 100.0)
     }
 }
 
-/// What the benchmark measured.
+/// What the benchmark measured. The timing fields are the median run's: the
+/// runs ranked by wall time, the middle one (of an even count, the faster
+/// of the two middle ones).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct BenchReport {
     /// Particles.
     pub particles: u64,
     /// Bonds (intact at the start).
     pub bonds: u64,
-    /// Timed steps.
+    /// Timed steps of each run.
     pub steps: u64,
     /// Rayon threads.
     pub threads: u64,
-    /// Wall-clock seconds of the timed steps.
+    /// Timed runs, each from the same start.
+    pub runs: u64,
+    /// Wall-clock seconds of the median run's timed steps.
     pub wall_s: f64,
-    /// particles × steps / wall seconds.
+    /// particles × steps / wall seconds of the median run.
     pub particle_steps_per_s: f64,
-    /// Per-phase seconds over the timed steps.
+    /// particles × steps / wall seconds of every run, in run order (the
+    /// spread tells how steady the machine was).
+    pub run_particle_steps_per_s: Vec<f64>,
+    /// Per-phase seconds over the median run's timed steps.
     pub phase_times: PhaseTimes,
     /// Verlet pairs at the end.
     pub verlet_pairs: u64,
@@ -89,17 +110,25 @@ pub struct BenchReport {
     pub touching_contacts: u64,
     /// Verlet rebuilds during the timed steps.
     pub rebuilds: u64,
-    /// Process CPU seconds (user + system, all threads) over the timed steps,
+    /// Process CPU seconds (user + system, all threads) over the median run's timed steps,
     /// from /proc/self/stat (None where unavailable). On a shared machine
     /// wall_s > cpu_s/threads tells how much the run was crowded out.
     pub cpu_s: Option<f64>,
-    /// Seconds to build the specimen (not timed in the rate).
+    /// Seconds to build the specimen and the first run's solver (not timed in the rate).
     pub setup_s: f64,
     /// Time step, s.
     pub time_step_s: f64,
     /// The pair kernel that ran: `packet-avx2` or `scalar` (same bits; the
     /// environment variable `FROSTROCK_DEM_SCALAR` forces the scalar one).
     pub pair_kernel: String,
+    /// BLAKE3 of the state after the timed steps ([`crate::solver::Solver::state_words`]
+    /// as little-endian bytes), hex. The same at any thread count, with either
+    /// pair kernel, and in every run: a build or machine that gives another
+    /// digest for the same command computes other numbers.
+    pub state_blake3: String,
+    /// Whether every run ended in the state of `state_blake3` (false is a
+    /// determinism bug; the command then fails).
+    pub runs_bit_identical: bool,
 }
 
 /// Parse a packing of whitespace-separated `x y z r` rows in metres (`#` starts
@@ -240,7 +269,67 @@ pub fn bench_pack_params(particles: u64) -> PackParams {
     }
 }
 
-/// Build the specimen (or read the packing) and time `steps` steps.
+/// One timed run from the specimen's start.
+struct Run {
+    /// Seconds to build the solver and take the untimed step.
+    setup_s: f64,
+    wall_s: f64,
+    cpu_s: Option<f64>,
+    times: PhaseTimes,
+    rebuilds: u64,
+    verlet_pairs: u64,
+    touching_contacts: u64,
+    time_step_s: f64,
+    digest: blake3::Hash,
+}
+
+/// Build the loaded solver on `spec`, take one untimed step, then time
+/// `steps` steps.
+fn timed_run(spec: &Specimen, params: &BenchParams) -> Result<Run, DemError> {
+    let t0 = Instant::now();
+    let (mut s, _, _) = loaded_solver(
+        spec,
+        &spec.material,
+        crate::solver::DEFAULT_DAMPING,
+        1.0,
+        1.0,
+    )?;
+    let v = params.strain_rate_per_s * spec.cylinder.height_m;
+    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
+    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
+    s.step()?;
+    s.times = PhaseTimes::default();
+    let builds0 = s.rebuilds();
+    let c0 = process_cpu_s();
+    let t1 = Instant::now();
+    let setup_s = (t1 - t0).as_secs_f64();
+    for _ in 0..params.steps {
+        s.step()?;
+    }
+    let wall_s = t1.elapsed().as_secs_f64();
+    let cpu_s = match (c0, process_cpu_s()) {
+        (Some(a), Some(b)) => Some(b - a),
+        _ => None,
+    };
+    let mut hasher = blake3::Hasher::new();
+    for w in s.state_words() {
+        hasher.update(&w.to_le_bytes());
+    }
+    Ok(Run {
+        setup_s,
+        wall_s,
+        cpu_s,
+        times: s.times,
+        rebuilds: s.rebuilds() - builds0,
+        verlet_pairs: s.contacts.pairs.len() as u64,
+        touching_contacts: s.contact_count() as u64,
+        time_step_s: s.dt_s,
+        digest: hasher.finalize(),
+    })
+}
+
+/// Build the specimen (or read the packing) once and time `steps` steps
+/// `runs` times from its start.
 pub fn bench(
     params: &BenchParams,
     packing: Option<(&str, &[u8])>,
@@ -252,47 +341,37 @@ pub fn bench(
         Some((name, bytes)) => parse_packing(name, bytes, &MaterialParams::default())?,
         None => pack(&bench_pack_params(params.particles), seed, &mut ())?,
     };
-    let (mut s, _, _) = loaded_solver(
-        &spec,
-        &spec.material,
-        crate::solver::DEFAULT_DAMPING,
-        1.0,
-        1.0,
-    )?;
-    let h0 = spec.cylinder.height_m;
-    let v = params.strain_rate_per_s * h0;
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
-    s.step()?;
-    let setup_s = t0.elapsed().as_secs_f64();
-    s.times = PhaseTimes::default();
-    let builds0 = s.rebuilds();
-    let c0 = process_cpu_s();
-    let t1 = Instant::now();
-    for _ in 0..params.steps {
-        s.step()?;
+    let built_s = t0.elapsed().as_secs_f64();
+    let mut runs = Vec::with_capacity(params.runs as usize);
+    for _ in 0..params.runs {
+        runs.push(timed_run(&spec, params)?);
     }
-    let wall_s = t1.elapsed().as_secs_f64();
-    let cpu_s = match (c0, process_cpu_s()) {
-        (Some(a), Some(b)) => Some(b - a),
-        _ => None,
-    };
-    let n = s.particles.len() as u64;
+    let n = spec.particles.len() as u64;
+    let rate = |r: &Run| n as f64 * params.steps as f64 / r.wall_s.max(1e-12);
+    let run_particle_steps_per_s: Vec<f64> = runs.iter().map(rate).collect();
+    let runs_bit_identical = runs.iter().all(|r| r.digest == runs[0].digest);
+    let mut ranked: Vec<&Run> = runs.iter().collect();
+    ranked.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+    let m = ranked[(ranked.len() - 1) / 2];
     Ok(BenchReport {
         particles: n,
         bonds: spec.bonds.len() as u64,
         steps: params.steps,
         threads: rayon::current_num_threads() as u64,
-        wall_s,
-        particle_steps_per_s: n as f64 * params.steps as f64 / wall_s.max(1e-12),
-        phase_times: s.times,
-        rebuilds: s.rebuilds() - builds0,
-        verlet_pairs: s.contacts.pairs.len() as u64,
-        touching_contacts: s.contact_count() as u64,
-        cpu_s,
-        setup_s,
-        time_step_s: s.dt_s,
+        runs: params.runs,
+        wall_s: m.wall_s,
+        particle_steps_per_s: rate(m),
+        run_particle_steps_per_s,
+        phase_times: m.times,
+        rebuilds: m.rebuilds,
+        verlet_pairs: m.verlet_pairs,
+        touching_contacts: m.touching_contacts,
+        cpu_s: m.cpu_s,
+        setup_s: built_s + runs[0].setup_s,
+        time_step_s: m.time_step_s,
         pair_kernel: crate::solver::pairs::pair_kernel().name().to_string(),
+        state_blake3: runs[0].digest.to_hex().to_string(),
+        runs_bit_identical,
     })
 }
 

@@ -38,40 +38,6 @@ impl SkipTally {
     }
 }
 
-/// Every value a step writes, as bits.
-fn state_bits(s: &Solver) -> Vec<u64> {
-    let v3 = |v: &Vec3| [v.x, v.y, v.z].map(f64::to_bits);
-    let p = &s.particles;
-    let mut bits: Vec<u64> = [
-        &p.position_m,
-        &p.velocity_m_per_s,
-        &p.angular_velocity_rad_per_s,
-    ]
-    .iter()
-    .flat_map(|a| a.iter().flat_map(v3))
-    .collect();
-    let c = &s.contacts;
-    bits.extend(c.shear_n.iter().flat_map(v3));
-    bits.extend(c.normal_n.iter().map(|f| f.to_bits()));
-    bits.extend(
-        c.out
-            .iter()
-            .flat_map(|o| v3(&o.force_n).into_iter().chain(v3(&o.torque_second))),
-    );
-    for r in &s.bonds.records {
-        bits.extend([r.normal_force_n, r.twist_moment_n_m].map(f64::to_bits));
-        bits.extend(
-            v3(&r.shear_force_n)
-                .into_iter()
-                .chain(v3(&r.bending_moment_n_m)),
-        );
-        bits.push(r.status as u64);
-    }
-    bits.push(s.dissipation.friction_j.to_bits());
-    bits.push(s.dissipation.broken_bond_j.to_bits());
-    bits
-}
-
 #[test]
 fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
     if super::pairs::pair_kernel() != super::pairs::PairKernel::PacketAvx2 {
@@ -102,7 +68,7 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
         kept.step().unwrap();
         fresh.step().unwrap();
         assert!(
-            state_bits(&kept) == state_bits(&fresh),
+            kept.state_words() == fresh.state_words(),
             "kept lists and rescans differ after step {step}"
         );
         closed = closed.max(kept.reach_m);
@@ -173,7 +139,7 @@ fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
         kept.step().unwrap();
         fresh.step().unwrap();
         assert!(
-            state_bits(&kept) == state_bits(&fresh),
+            kept.state_words() == fresh.state_words(),
             "kept lists and rescans differ after step {step}"
         );
         let x = &kept.particles.position_m;

@@ -562,6 +562,48 @@ impl Solver {
         self.dissipation
     }
 
+    /// Every value a step writes, as the bits of its numbers in a fixed
+    /// order: the particles' positions, velocities and angular velocities,
+    /// each Verlet pair's held contact forces and second-side output, each
+    /// bond's forces, moments and status, the friction and broken-bond
+    /// losses, the simulated time and the step count. Two solvers with equal
+    /// words are in the same state to the bit (the benchmark's digest and
+    /// the kernels' tests compare them).
+    pub fn state_words(&self) -> Vec<u64> {
+        let v3 = |v: &Vec3| [v.x, v.y, v.z].map(f64::to_bits);
+        let p = &self.particles;
+        let mut words: Vec<u64> = [
+            &p.position_m,
+            &p.velocity_m_per_s,
+            &p.angular_velocity_rad_per_s,
+        ]
+        .iter()
+        .flat_map(|a| a.iter().flat_map(v3))
+        .collect();
+        let c = &self.contacts;
+        words.extend(c.shear_n.iter().flat_map(v3));
+        words.extend(c.normal_n.iter().map(|f| f.to_bits()));
+        words.extend(
+            c.out
+                .iter()
+                .flat_map(|o| v3(&o.force_n).into_iter().chain(v3(&o.torque_second))),
+        );
+        for r in &self.bonds.records {
+            words.extend([r.normal_force_n, r.twist_moment_n_m].map(f64::to_bits));
+            words.extend(
+                v3(&r.shear_force_n)
+                    .into_iter()
+                    .chain(v3(&r.bending_moment_n_m)),
+            );
+            words.push(r.status as u64);
+        }
+        words.push(self.dissipation.friction_j.to_bits());
+        words.push(self.dissipation.broken_bond_j.to_bits());
+        words.push(self.time_s.to_bits());
+        words.push(self.step);
+        words
+    }
+
     /// Recompute contact stiffnesses from the current radii (after changing
     /// radii directly, as the packing's radius expansion does).
     pub fn refresh_contact_coefficients(&mut self) {
