@@ -13,9 +13,10 @@ lmp=${LMP:-lmp}
 yade=${YADE:-yade}
 echo "packing $packing, $steps steps, work dir $work"
 
-# frostrock (its time step is used by the peers too)
+# frostrock (its time step is used by the peers too); one run, as each peer
+# gets one, so that the rows compare like with like
 for t in 1 2; do
-  "$fr" bench dem --packing "$packing" --steps "$steps" -j $t --json > "$work/frostrock_$t.json"
+  "$fr" bench dem --packing "$packing" --steps "$steps" --runs 1 -j $t --json > "$work/frostrock_$t.json"
 done
 dt=$(python3 -c "import json;print(json.load(open('$work/frostrock_1.json'))['time_step_s'])")
 
