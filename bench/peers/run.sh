@@ -8,6 +8,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 packing=$(realpath "$1")
 steps=${2:-2000}
 work=${WORK:-$(mktemp -d)}
+mkdir -p "$work"
 fr=${FROSTROCK:-$(command -v frostrock || echo "$here/../../target/release/frostrock")}
 lmp=${LMP:-lmp}
 yade=${YADE:-yade}

@@ -1,0 +1,54 @@
+#!/bin/bash
+# frostrock against LAMMPS in alternated rounds on one packing, so that the
+# machine's swings fall on both: the median of the per-round ratios is the
+# figure to quote on a shared machine.
+# usage: bench/peers/paired.sh PACKING [STEPS=300] [ROUNDS=6] [THREADS=2]
+# env:   FROSTROCK, LMP, WORK as for run.sh
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+packing=$(realpath "$1")
+steps=${2:-300}
+rounds=${3:-6}
+threads=${4:-2}
+work=${WORK:-$(mktemp -d)}
+mkdir -p "$work"
+fr=${FROSTROCK:-$(command -v frostrock || echo "$here/../../target/release/frostrock")}
+lmp=${LMP:-lmp}
+echo "packing $packing, $steps steps, $rounds rounds, $threads threads/ranks, work dir $work"
+
+frostrock_rate() {
+  "$fr" bench dem --packing "$packing" --steps "$steps" --runs 1 -j "$threads" --json > "$work/fr.json"
+  python3 -c "import json;print(json.load(open('$work/fr.json'))['particle_steps_per_s'])"
+}
+# LAMMPS set up as in run.sh (its time step from frostrock's report)
+frostrock_rate > /dev/null
+dt=$(python3 -c "import json;print(json.load(open('$work/fr.json'))['time_step_s'])")
+read -r _n _nb d0 _d1 < <(python3 "$here/make_lammps_data.py" "$packing" "$work/packing.data")
+kn=$(python3 -c "
+rs=[float(l.split()[3]) for l in open('$packing') if l.split('#')[0].strip()]
+import math; r=sum(rs)/len(rs); print(9e9*math.pi*r/2)")
+kb=$(python3 -c "print($kn/2)")
+skin=$(python3 -c "print(0.15*$d0/2)")
+lammps_rate() {
+  (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$threads" "$lmp" -in "$here/lammps_bench.in" \
+    -var data "$work/packing.data" -var steps "$steps" -var dt "$dt" -var kn "$kn" -var kb "$kb" -var skin "$skin" \
+    -log "$work/lammps.log" > /dev/null)
+  python3 -c "
+import re;m=re.search(r'Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms',open('$work/lammps.log').read())
+print(int(m[4])*int(m[3])/float(m[1]))"
+}
+: > "$work/rounds.txt"
+for r in $(seq 1 "$rounds"); do
+  if [ $((r % 2)) -eq 1 ]; then f=$(frostrock_rate); l=$(lammps_rate); else l=$(lammps_rate); f=$(frostrock_rate); fi
+  echo "$f $l" >> "$work/rounds.txt"
+done
+python3 - "$work/rounds.txt" <<'PY'
+import statistics, sys
+rows = [tuple(map(float, l.split())) for l in open(sys.argv[1]) if l.strip()]
+for k, (f, l) in enumerate(rows, 1):
+    print(f"round {k}: frostrock {f:.3e}  lammps {l:.3e}  ratio {f / l:.3f}")
+fs, ls = [f for f, _ in rows], [l for _, l in rows]
+rs = sorted(f / l for f, l in rows)
+print(f"medians: frostrock {statistics.median(fs):.3e}, lammps {statistics.median(ls):.3e}; "
+      f"ratio median {statistics.median(rs):.3f} (range {rs[0]:.3f}-{rs[-1]:.3f})")
+PY
