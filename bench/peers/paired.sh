@@ -13,26 +13,19 @@ threads=${4:-2}
 work=${WORK:-$(mktemp -d)}
 mkdir -p "$work"
 fr=${FROSTROCK:-$(command -v frostrock || echo "$here/../../target/release/frostrock")}
-lmp=${LMP:-lmp}
+source "$here/lammps.sh"
 echo "packing $packing, $steps steps, $rounds rounds, $threads threads/ranks, work dir $work"
 
 frostrock_rate() {
   "$fr" bench dem --packing "$packing" --steps "$steps" --runs 1 -j "$threads" --json > "$work/fr.json"
   python3 -c "import json;print(json.load(open('$work/fr.json'))['particle_steps_per_s'])"
 }
-# LAMMPS set up as in run.sh (its time step from frostrock's report)
+# LAMMPS as run.sh sets it up (bench/peers/lammps.sh), at frostrock's time step
 frostrock_rate > /dev/null
 dt=$(python3 -c "import json;print(json.load(open('$work/fr.json'))['time_step_s'])")
-read -r _n _nb d0 _d1 < <(python3 "$here/make_lammps_data.py" "$packing" "$work/packing.data")
-kn=$(python3 -c "
-rs=[float(l.split()[3]) for l in open('$packing') if l.split('#')[0].strip()]
-import math; r=sum(rs)/len(rs); print(9e9*math.pi*r/2)")
-kb=$(python3 -c "print($kn/2)")
-skin=$(python3 -c "print(0.15*$d0/2)")
+lammps_prepare "$packing" "$dt" "$steps" "$work"
 lammps_rate() {
-  (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$threads" "$lmp" -in "$here/lammps_bench.in" \
-    -var data "$work/packing.data" -var steps "$steps" -var dt "$dt" -var kn "$kn" -var kb "$kb" -var skin "$skin" \
-    -log "$work/lammps.log" > /dev/null)
+  lammps_run "$threads" "$work/lammps.log"
   python3 -c "
 import re;m=re.search(r'Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms',open('$work/lammps.log').read())
 print(int(m[4])*int(m[3])/float(m[1]))"

@@ -10,7 +10,7 @@ steps=${2:-2000}
 work=${WORK:-$(mktemp -d)}
 mkdir -p "$work"
 fr=${FROSTROCK:-$(command -v frostrock || echo "$here/../../target/release/frostrock")}
-lmp=${LMP:-lmp}
+source "$here/lammps.sh"
 yade=${YADE:-yade}
 echo "packing $packing, $steps steps, work dir $work"
 
@@ -21,16 +21,10 @@ for t in 1 2; do
 done
 dt=$(python3 -c "import json;print(json.load(open('$work/frostrock_1.json'))['time_step_s'])")
 
-# LAMMPS: data file, contact stiffness k_n = E*pi*r^2/(2r) at the mean radius, bond k = k_n/2
-read n nb d0 d1 < <(python3 "$here/make_lammps_data.py" "$packing" "$work/packing.data")
-kn=$(python3 -c "
-rs=[float(l.split()[3]) for l in open('$packing') if l.split('#')[0].strip()]
-import math; r=sum(rs)/len(rs); print(9e9*math.pi*r/2)")
-kb=$(python3 -c "print($kn/2)")
-skin=$(python3 -c "print(0.15*$d0/2)")
-lvars="-var data $work/packing.data -var steps $steps -var dt $dt -var kn $kn -var kb $kb -var skin $skin"
-(cd "$work" && "$lmp" -in "$here/lammps_bench.in" $lvars -log "$work/lammps_1.log" > /dev/null)
-(cd "$work" && mpirun --allow-run-as-root --oversubscribe -np 2 "$lmp" -in "$here/lammps_bench.in" $lvars -log "$work/lammps_2.log" > /dev/null)
+# LAMMPS (bench/peers/lammps.sh)
+lammps_prepare "$packing" "$dt" "$steps" "$work"
+lammps_run 1 "$work/lammps_1.log"
+lammps_run 2 "$work/lammps_2.log"
 
 # YADE
 for t in 1 2; do

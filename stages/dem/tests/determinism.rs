@@ -36,17 +36,8 @@ fn run(threads: usize, mass_scaling_gain: f64) -> Vec<u64> {
                 !s.cracks.is_empty() && s.bonds.intact() > 0,
                 "the run must break some bonds"
             );
-            let mut bits = Vec::new();
-            for i in 0..s.particles.len() {
-                let x = s.particles.position_m[i];
-                let w = s.particles.angular_velocity_rad_per_s[i];
-                bits.extend([x.x, x.y, x.z, w.x, w.y, w.z].map(f64::to_bits));
-            }
-            for r in s.bond_records() {
-                bits.extend(
-                    [r.normal_force_n, r.shear_force_n.x, r.twist_moment_n_m].map(f64::to_bits),
-                );
-            }
+            // Every value a step writes, then the derived energy and cracks.
+            let mut bits = s.state_words();
             bits.push(s.energy().total_j().to_bits());
             bits.push(s.cracks.len() as u64);
             bits
