@@ -64,6 +64,16 @@ impl Vec3 {
         )
     }
 
+    /// Each component rounded to the nearest f32 (IEEE, ties to even), as f64.
+    #[inline]
+    pub fn round_f32(self) -> Vec3 {
+        Vec3::new(
+            self.x as f32 as f64,
+            self.y as f32 as f64,
+            self.z as f32 as f64,
+        )
+    }
+
     /// Squared Euclidean norm.
     #[inline]
     pub fn norm2(self) -> f64 {

@@ -47,10 +47,22 @@ fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
         a.youngs_modulus_window_pa.unwrap() * 1e-9,
         b.youngs_modulus_window_pa.unwrap() * 1e-9
     );
-    let dt_gain = b.time_step_s / a.time_step_s;
-    assert!((dt_gain - 1.6).abs() < 0.05, "time step gain {dt_gain}");
+    // The gain lifts the starting step; contacts that form or open under
+    // load then move each run's step (the reported one is the last), so
+    // the gain is judged end to end: the run takes 1/gain of the steps.
     let step_ratio = b.steps as f64 / a.steps as f64;
-    assert!(step_ratio < 0.75, "steps {} -> {}", a.steps, b.steps);
+    assert!(
+        (step_ratio * 1.6 - 1.0).abs() < 0.08,
+        "steps {} -> {}: ratio {step_ratio}, 1/gain 0.625",
+        a.steps,
+        b.steps
+    );
+    assert!(
+        b.time_step_s > 1.3 * a.time_step_s,
+        "time step {} -> {}",
+        a.time_step_s,
+        b.time_step_s
+    );
     let dp = (b.peak_stress_pa - a.peak_stress_pa).abs() / a.peak_stress_pa;
     let ea = a.youngs_modulus_window_pa.unwrap();
     let de = (b.youngs_modulus_window_pa.unwrap() - ea).abs() / ea;

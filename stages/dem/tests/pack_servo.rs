@@ -34,10 +34,11 @@ fn affine_mean_stress_matches_the_two_sphere_closed_form() {
     let a0 = affine_mean_stress_pa(&s, v, 0.0);
     assert!((a0 - p0).abs() <= 1e-9 * p0, "{a0} vs {p0}");
     // The measured stress holds the force the step computed, k·δ at the
-    // overlap before the step moved the spheres, on the current branch.
+    // overlap before the step moved the spheres, on the current branch,
+    // as the step applied it: rounded to f32 (within 2^-24 of it).
     let m = mean_stress_pa(&s, v);
     let pm = k * delta * d / (3.0 * v);
-    assert!((m - pm).abs() <= 1e-9 * pm, "{m} vs {pm}");
+    assert!((m - pm).abs() <= 1e-7 * pm, "{m} vs {pm}");
     // Scaled radii: k(1+ε)·(2r(1+ε) − d)·d/3V.
     for eps in [-5e-4, 1e-4, 1e-3] {
         let want = (k * (1.0 + eps) * (2.0 * r * (1.0 + eps) - d)).max(0.0) * d / (3.0 * v);

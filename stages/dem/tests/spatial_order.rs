@@ -111,12 +111,16 @@ fn a_loaded_bond_with_swapped_ends_gives_the_same_loads() {
     for (old, new) in [(0usize, 1usize), (1, 0)] {
         let (fa, ta) = a[old];
         let (fz, tz) = z[new];
+        // A pair's force and its second particle's torque are applied as
+        // f32 (solver::pairs): within 2^-24 of the exact values a component,
+        // so within f32::EPSILON = 2^-23 of each other.
+        let tol = f64::from(f32::EPSILON);
         assert!(
-            (fa - fz).norm() <= 1e-9 * fa.norm(),
+            (fa - fz).norm() <= tol * fa.norm(),
             "force {fa:?} vs {fz:?}"
         );
         assert!(
-            (ta - tz).norm() <= 1e-9 * ta.norm(),
+            (ta - tz).norm() <= tol * ta.norm(),
             "torque {ta:?} vs {tz:?}"
         );
     }

@@ -3,7 +3,7 @@
 
 mod common;
 use common::*;
-use frostrock_dem::solver::bonds::BondRecord;
+use frostrock_dem::solver::bonds::{BondRecord, BondStatus};
 use frostrock_dem::solver::thermal::{IceCurve, ThermalNetwork};
 use frostrock_dem::stages::freeze::ICE_VOLUME_EXPANSION;
 use frostrock_dem::{
@@ -34,11 +34,22 @@ fn point(t: f64, f: f64) -> PathPoint {
     }
 }
 
-fn mean_spread(s: &Specimen) -> f64 {
+/// Mean distance from the centroid over the particles `keep`, m.
+fn mean_spread(s: &Specimen, keep: &[usize]) -> f64 {
     let p = &s.particles.position_m;
-    let n = p.len() as f64;
-    let c = p.iter().fold(Vec3::ZERO, |a, x| a + *x) * (1.0 / n);
-    p.iter().map(|x| (*x - c).norm()).sum::<f64>() / n
+    let n = keep.len() as f64;
+    let c = keep.iter().fold(Vec3::ZERO, |a, &i| a + p[i]) * (1.0 / n);
+    keep.iter().map(|&i| (p[i] - c).norm()).sum::<f64>() / n
+}
+
+/// The particles held in the bonded assembly: those with an intact bond.
+fn bonded(s: &Specimen) -> Vec<usize> {
+    let mut held = vec![false; s.particles.len()];
+    for b in s.bonds.iter().filter(|b| b.status == BondStatus::Intact) {
+        held[b.ends[0] as usize] = true;
+        held[b.ends[1] as usize] = true;
+    }
+    (0..held.len()).filter(|&i| held[i]).collect()
 }
 
 #[test]
@@ -58,7 +69,16 @@ fn free_bonded_rock_assembly_heated_uniformly_expands_by_alpha_within_1_percent(
         ..base.clone()
     };
     let b = freeze(&heated, &sp, &mut ()).unwrap();
-    let strain = mean_spread(&b.specimen) / mean_spread(&a.specimen) - 1.0;
+    // A particle with no bond (a rattler: 1-3 of these 140, by packing) is
+    // not part of the assembly and nothing makes it follow; counting it
+    // measured 1.0-2.8 % less than α·ΔT, the bonded ones ~0.1 % less.
+    let keep = bonded(&a.specimen);
+    assert!(
+        keep.len() * 10 > 9 * sp.particles.len(),
+        "{} bonded",
+        keep.len()
+    );
+    let strain = mean_spread(&b.specimen, &keep) / mean_spread(&a.specimen, &keep) - 1.0;
     let expect = MaterialParams::default().rock.expansion_per_k * 80.0;
     assert!(
         (strain - expect).abs() / expect < 0.01,

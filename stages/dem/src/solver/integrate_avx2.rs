@@ -9,6 +9,7 @@
 //! two f64 then one.
 
 use super::integrate::{ChunkState, IntegrateFlags, Shared, GATHER_AHEAD};
+use super::pairs::SideOut;
 use crate::vec3::Vec3;
 use std::arch::x86_64::*;
 
@@ -25,6 +26,21 @@ fn load(v: &Vec3) -> __m256d {
     // SAFETY: a masked load reads lanes 0–2 only: the three f64 of `*v`
     // (`Vec3` is repr(C)).
     unsafe { _mm256_maskload_pd((v as *const Vec3).cast::<f64>(), mask3()) }
+}
+
+/// An output's force and torque as f64 (exact; lane 3 zero).
+///
+/// # Safety
+/// AVX2 (the caller's target feature). The loads read the 24 B of `*o`
+/// only: 8 B and 4 B for each vector.
+#[inline(always)]
+unsafe fn load_out(o: &SideOut) -> (__m256d, __m256d) {
+    let p = (o as *const SideOut).cast::<f32>();
+    let f = _mm_castpd_ps(_mm_load_sd(p.cast::<f64>())); // fx fy
+    let f = _mm_insert_ps::<0x20>(f, _mm_load_ss(p.add(2))); // fx fy fz
+    let t = _mm_castpd_ps(_mm_load_sd(p.add(3).cast::<f64>()));
+    let t = _mm_insert_ps::<0x20>(t, _mm_load_ss(p.add(5)));
+    (_mm256_cvtps_pd(f), _mm256_cvtps_pd(t))
 }
 
 /// Store lanes 0–2 into `v`.
@@ -125,8 +141,10 @@ pub(super) unsafe fn advance_chunk(sh: &Shared, ch: ChunkState) -> IntegrateFlag
         let mut tr = _mm256_setzero_pd();
         for &q in &links.second[run[0] as usize..run[1] as usize] {
             let o = &outs[q as usize];
-            fr = _mm256_add_pd(fr, load(&o.force_n));
-            tr = _mm256_add_pd(tr, load(&o.torque_second));
+            // SAFETY: `o` is a whole output (24 B).
+            let (fo, to) = unsafe { load_out(o) };
+            fr = _mm256_add_pd(fr, fo);
+            tr = _mm256_add_pd(tr, to);
         }
         fr = _mm256_add_pd(fr, load(&first[0]));
         tr = _mm256_add_pd(tr, load(&first[1]));
@@ -205,9 +223,9 @@ mod tests {
         pairs.dedup();
         let links = PairLinks::build(n, &pairs, &[]);
         let outs: Vec<SideOut> = (0..pairs.len())
-            .map(|_| SideOut {
-                force_n: vec(&mut rng, 10.0, wild),
-                torque_second: vec(&mut rng, 1e-3, wild),
+            .map(|_| {
+                let f = vec(&mut rng, 10.0, wild);
+                SideOut::new(f, vec(&mut rng, 1e-3, wild))
             })
             .collect();
         let firsts: Vec<[Vec3; 2]> = (0..n)
@@ -280,10 +298,28 @@ mod tests {
             assert_eq!(s, v, "seed {seed}");
             assert_eq!(s[4], 1, "some particle outside the domain (seed {seed})");
         }
-        // Forces near f64::MAX: velocities overflow to ±inf or NaN, which
-        // both forms flag as not finite.
+        // Forces near f64::MAX (±inf once stored as f32 outputs): velocities
+        // overflow to ±inf or NaN, which both forms flag as not finite. Every
+        // finite value and infinity has the same bits; a NaN's sign may
+        // differ (the stage stops on it, so no artifact holds one).
         let [s, v] = both(9, true);
-        assert_eq!(s, v);
+        let nan_free = |b: &[u64]| -> Vec<u64> {
+            let canonical = f64::NAN.to_bits();
+            b.iter()
+                .map(|&w| {
+                    if f64::from_bits(w).is_nan() {
+                        canonical
+                    } else {
+                        w
+                    }
+                })
+                .collect()
+        };
+        assert!(
+            s.iter().any(|&w| f64::from_bits(w).is_nan()),
+            "the wild case makes NaN"
+        );
+        assert_eq!(nan_free(&s), nan_free(&v));
         assert_eq!(s[3], 1, "overflow flagged as not finite");
     }
 }

@@ -130,6 +130,13 @@ impl F4 {
         F4(unsafe { _mm256_sqrt_pd(self.0) })
     }
 
+    /// Each lane rounded to the nearest f32, as f64 (as `x as f32 as f64`).
+    #[inline(always)]
+    pub fn round_f32(self) -> F4 {
+        // SAFETY: see the module note.
+        F4(unsafe { _mm256_cvtps_pd(_mm256_cvtpd_ps(self.0)) })
+    }
+
     /// Lane-wise absolute value (clears the sign bit, as `f64::abs`).
     #[inline(always)]
     pub fn abs(self) -> F4 {
@@ -322,6 +329,16 @@ impl V4 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
+    /// Each component rounded to f32 (as [`Vec3::round_f32`]).
+    #[inline(always)]
+    pub fn round_f32(self) -> V4 {
+        V4 {
+            x: self.x.round_f32(),
+            y: self.y.round_f32(),
+            z: self.z.round_f32(),
+        }
+    }
+
     /// Squared norm per lane.
     #[inline(always)]
     pub fn norm2(self) -> F4 {
@@ -403,6 +420,15 @@ impl Row {
     /// # Safety
     /// `p` must be valid for writing four consecutive f64 (no alignment needed).
     #[inline(always)]
+    pub unsafe fn store4_f32(self, p: *mut f32) {
+        _mm_storeu_ps(p, _mm256_cvtpd_ps(self.0))
+    }
+
+    /// Store the row at `p`.
+    ///
+    /// # Safety
+    /// `p` valid for writing four f64.
+    #[inline(always)]
     pub unsafe fn store4(self, p: *mut f64) {
         _mm256_storeu_pd(p, self.0)
     }
@@ -458,6 +484,7 @@ pub fn pairs(a: F4, b: F4) -> [__m128d; 4] {
 ///
 /// # Safety
 /// `p` must be valid for writing two consecutive f64 (no alignment needed).
+#[cfg(test)]
 #[inline(always)]
 pub unsafe fn store_pair(p: *mut f64, v: __m128d) {
     _mm_storeu_pd(p, v)

@@ -17,7 +17,7 @@ pub fn mean_stress_pa(s: &Solver, v_m3: f64) -> f64 {
     let sum = det_sum(c.pairs.len(), |k| {
         let [i, j] = c.pairs[k];
         let l = p.position_m[j as usize] - p.position_m[i as usize];
-        c.out[k].force_n.dot(l)
+        c.out[k].force().dot(l)
     });
     sum / (3.0 * v_m3)
 }
@@ -89,7 +89,7 @@ pub fn particle_stress_pa(s: &Solver) -> Vec<[f64; 6]> {
         .pairs
         .iter()
         .zip(&s.contacts.out)
-        .map(|(e, o)| (*e, o.force_n));
+        .map(|(e, o)| (*e, o.force()));
     for ([i, j], f) in pairs {
         if f == crate::vec3::Vec3::ZERO {
             continue;

@@ -586,7 +586,7 @@ impl Solver {
         words.extend(
             c.out
                 .iter()
-                .flat_map(|o| v3(&o.force_n).into_iter().chain(v3(&o.torque_second))),
+                .flat_map(|o| v3(&o.force()).into_iter().chain(v3(&o.torque()))),
         );
         for r in &self.bonds.records {
             words.extend([r.normal_force_n, r.twist_moment_n_m].map(f64::to_bits));

@@ -7,10 +7,10 @@
 //! kernel; the layouts these stores rely on are checked at compile time.
 
 use super::bonds::BondRecord;
-use super::lanes::{add_pair_into, store_pair, Row};
+use super::lanes::{add_pair_into, Row};
 use super::pairs::SideOut;
 use crate::vec3::Vec3;
-use std::arch::x86_64::__m128d;
+use std::arch::x86_64::{__m128d, _mm_castps_pd, _mm_cvtpd_ps, _mm_store_sd};
 use std::mem::{offset_of, size_of};
 
 // The fields each store covers lie next to each other (both types are repr(C)).
@@ -20,8 +20,8 @@ const _: () = {
     let t = offset_of!(BondRecord, twist_moment_n_m);
     assert!(offset_of!(BondRecord, bending_moment_n_m) == t + 8);
     assert!(offset_of!(SideOut, force_n) == 0);
-    assert!(offset_of!(SideOut, torque_second) == 24);
-    assert!(size_of::<SideOut>() == 48 && size_of::<Vec3>() == 24);
+    assert!(offset_of!(SideOut, torque_n_m) == 12);
+    assert!(size_of::<SideOut>() == 24 && size_of::<Vec3>() == 24);
     assert!(size_of::<[Vec3; 2]>() == 48);
 };
 
@@ -49,11 +49,11 @@ pub fn put_contact(shear: &mut Vec3, normal: &mut f64, row: Row) {
 /// `yz` = [T.y, T.z].
 #[inline(always)]
 pub fn put_out(o: &mut SideOut, row: Row, yz: __m128d) {
-    let p = (o as *mut SideOut).cast::<f64>();
-    // SAFETY: four then two f64 inside `*o` (layout checked above).
+    let p = (o as *mut SideOut).cast::<f32>();
+    // SAFETY: four then two f32 inside `*o` (layout checked above).
     unsafe {
-        row.store4(p);
-        store_pair(p.add(4), yz);
+        row.store4_f32(p);
+        _mm_store_sd(p.add(4).cast::<f64>(), _mm_castps_pd(_mm_cvtpd_ps(yz)));
     }
 }
 

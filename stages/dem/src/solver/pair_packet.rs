@@ -584,7 +584,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
             }
         }
         let f0 = touching.select3(g.n.scale(ct.fn_) + ct.fs, V4::splat(Vec3::ZERO));
-        let f = bd.carries.select3(f0 + bd.force, f0);
+        let f = bd.carries.select3(f0 + bd.force, f0).round_f32();
         let m = bd.carries.select3(bd.moment, V4::splat(Vec3::ZERO));
         let cx = g.n.cross(f);
         let t_first = cx.scale(-g.li) - m;

@@ -15,6 +15,20 @@
 //! ([`SideOut`]) and gathered in the integrate pass, over the pairs where the
 //! particle is second (listed in `second`, in pair order).
 //!
+//! Precision: a pair's force is rounded to f32 once a step (round to
+//! nearest, within 2^-24 ≈ 6e-8 of it a component) and that rounded force is
+//! what both particles get, equal and opposite, so the internal forces still
+//! cancel to the f64 sums' rounding; the torques are its moments (plus the
+//! bond moment) in f64, the second particle's stored as f32. Everything the
+//! pairs hold from step to step (shear springs, normal forces, bond forces and
+//! moments) and every sum stays f64, so the rounding does not accumulate in
+//! any state: it is a perturbation of 6e-8 of each force, far below the
+//! model's own (damping, time step, stiffness calibration). The stored
+//! outputs are half the bytes (24 B a pair, not 48 B), which is most of what
+//! the step gains: the integrate pass gathers them scattered over the pair
+//! list. Mixed precision of this kind (forces in single, accumulation in
+//! double) is the default of molecular-dynamics codes such as GROMACS.
+//!
 //! Determinism: per-chunk loss sums and break lists are folded in chunk order.
 
 use super::bonds::{bond_part, BondGeometry, BondPart, BondRecord, BondStatus, BondStrength};
@@ -25,15 +39,52 @@ use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
 
-/// What a pair exerts on its second particle: force, N, and torque, N·m
-/// (the first particle gets −force and a torque summed in the pass).
+/// What a pair exerts on its second particle: force, N, and torque, N·m, as
+/// f32 (the first particle gets −force, the same rounded values, and a torque
+/// summed in the pass; see the module's precision note).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 #[repr(C)]
 pub struct SideOut {
     /// Force on the second particle (contact plus bond), N.
-    pub force_n: Vec3,
+    pub force_n: [f32; 3],
     /// Torque on the second particle, N·m.
-    pub torque_second: Vec3,
+    pub torque_n_m: [f32; 3],
+}
+
+impl SideOut {
+    /// Force `force_n` (N) and torque `torque_second` (N·m), each component
+    /// rounded to the nearest f32.
+    #[inline(always)]
+    pub fn new(force_n: Vec3, torque_second: Vec3) -> SideOut {
+        SideOut {
+            force_n: [force_n.x as f32, force_n.y as f32, force_n.z as f32],
+            torque_n_m: [
+                torque_second.x as f32,
+                torque_second.y as f32,
+                torque_second.z as f32,
+            ],
+        }
+    }
+
+    /// Force, N (exact in f64).
+    #[inline(always)]
+    pub fn force(&self) -> Vec3 {
+        Vec3::new(
+            self.force_n[0] as f64,
+            self.force_n[1] as f64,
+            self.force_n[2] as f64,
+        )
+    }
+
+    /// Torque, N·m (exact in f64).
+    #[inline(always)]
+    pub fn torque(&self) -> Vec3 {
+        Vec3::new(
+            self.torque_n_m[0] as f64,
+            self.torque_n_m[1] as f64,
+            self.torque_n_m[2] as f64,
+        )
+    }
 }
 
 /// True when a pair that neither touches nor has an intact bond still holds
@@ -42,7 +93,7 @@ pub struct SideOut {
 /// idle pair changes nothing (the packet kernel skips it).
 #[inline(always)]
 pub(super) fn holds_force(normal: f64, shear: Vec3, out: &SideOut, has_record: bool) -> bool {
-    normal != 0.0 || shear != Vec3::ZERO || (has_record && out.force_n != Vec3::ZERO)
+    normal != 0.0 || shear != Vec3::ZERO || (has_record && out.force_n != [0.0; 3])
 }
 
 /// "No bond" marker in [`PairLinks::bond_of`].
@@ -166,12 +217,12 @@ impl PairLinks {
                 self.second_start[i + 1] as usize,
             );
             for &k in &self.second[a..b] {
-                // A 48 B output straddles two cache lines at half the pair
-                // indices (offsets 48 and 96 of every 192 B), so hint the
-                // line of its last f64 as well as its first.
+                // A 24 B output straddles two cache lines at two of every
+                // eight pair indices (offsets 48 and 120 of every 192 B),
+                // so hint the line of its last f32 as well as its first.
                 let o = &out[k as usize];
                 super::prefetch::prefetch(o);
-                super::prefetch::prefetch(&o.torque_second.z);
+                super::prefetch::prefetch(&o.torque_n_m[2]);
             }
         }
     }
@@ -183,8 +234,8 @@ impl PairLinks {
         let s = &self.second[self.second_start[i] as usize..self.second_start[i + 1] as usize];
         for &k in s {
             let o = &out[k as usize];
-            *f += o.force_n;
-            *t += o.torque_second;
+            *f += o.force();
+            *t += o.torque();
         }
         *f += first[0];
         *t += first[1];
@@ -560,11 +611,9 @@ pub(super) fn one_pair(
             }
         }
     }
+    let f = f.round_f32();
     let o = g.output(f, m);
-    *out = SideOut {
-        force_n: f,
-        torque_second: o.torque_second,
-    };
+    *out = SideOut::new(f, o.torque_second);
     Some((f, o.torque_first))
 }
 

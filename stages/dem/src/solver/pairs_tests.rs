@@ -55,7 +55,7 @@ fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) 
     }
     let v3 = |v: Vec3| [v.x, v.y, v.z].map(f64::to_bits);
     for o in &out {
-        bits.extend(v3(o.force_n).into_iter().chain(v3(o.torque_second)));
+        bits.extend(v3(o.force()).into_iter().chain(v3(o.torque())));
     }
     for (v, n) in shear.iter().zip(&normal) {
         bits.extend(v3(*v).into_iter().chain([n.to_bits()]));
