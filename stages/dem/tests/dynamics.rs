@@ -260,3 +260,37 @@ fn initially_overlapping_particles_separate_with_the_stored_energy() {
     let ek = s.energy().kinetic_j;
     assert!((ek - e0).abs() / e0 < 1e-2, "kinetic {ek} vs stored {e0}");
 }
+
+/// Σ m·v, kg·m/s, and Σ m·|v| (its scale).
+fn momentum(s: &frostrock_dem::solver::Solver) -> (Vec3, f64) {
+    let p = &s.particles;
+    (p.mass_kg.iter().zip(&p.velocity_m_per_s)).fold((Vec3::ZERO, 0.0), |(a, b), (m, v)| {
+        (a + *v * *m, b + m * v.norm())
+    })
+}
+
+#[test]
+fn pair_forces_rounded_to_f32_still_cancel_so_momentum_is_kept() {
+    // A pair's force is applied as f32 (solver::pairs), the same rounded
+    // value on both particles. Were the two sides rounded apart, each pair
+    // would leave ~2^-24 of its force unbalanced every step; equal and
+    // opposite, only the f64 sums' rounding (~1e-16) is left. Touching
+    // contacts (friction) and bonds, no damping, no walls.
+    let (mut p, bonds) = bonded_cube(3, R);
+    let mut rng = Lcg(11);
+    for v in p.velocity_m_per_s.iter_mut() {
+        *v = Vec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5) * 2e-3;
+    }
+    for w in p.angular_velocity_rad_per_s.iter_mut() {
+        *w = Vec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5) * 2.0;
+    }
+    let mut s = solver(p, bonds, MaterialParams::default(), None);
+    let (p0, scale) = momentum(&s);
+    let mut worst: f64 = 0.0;
+    for _ in 0..20_000 {
+        s.step().unwrap();
+        worst = worst.max((momentum(&s).0 - p0).norm() / scale);
+    }
+    eprintln!("largest momentum change over 2e4 steps: {worst:e} of Σ m|v|");
+    assert!(worst < 1e-12, "momentum changed by {worst:e} of Σ m|v|");
+}
