@@ -49,10 +49,12 @@ const SPECIMEN_TYPES: &[&str] = &["Specimen", "FrozenSpecimen"];
 /// numbers its particles in Z-order (same physics, another particle order,
 /// so results moved in the last bits; the pipeline's solver runs ~2× faster
 /// at 65,000 particles). 5: `UcsResult.relaxation_steps` (a v4 entry would
-/// read it as 0). Old cache entries must not be served after any.
+/// read it as 0). 6: each pair's force applied as f32, equal and opposite
+/// (the held state stays f64; every chaotic run is another realization).
+/// Old cache entries must not be served after any.
 macro_rules! dem_solver_version {
     () => {
-        "5"
+        "6"
     };
 }
 pub(crate) use dem_solver_version;
