@@ -51,10 +51,12 @@ const SPECIMEN_TYPES: &[&str] = &["Specimen", "FrozenSpecimen"];
 /// at 65,000 particles). 5: `UcsResult.relaxation_steps` (a v4 entry would
 /// read it as 0). 6: each pair's force applied as f32, equal and opposite
 /// (the held state stays f64; every chaotic run is another realization).
-/// Old cache entries must not be served after any.
+/// 7: selective mass scaling keeps its target step through the run (runs
+/// with `mass_scaling_gain` > 1 take other steps). Old cache entries must
+/// not be served after any.
 macro_rules! dem_solver_version {
     () => {
-        "6"
+        "7"
     };
 }
 pub(crate) use dem_solver_version;

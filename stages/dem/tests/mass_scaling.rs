@@ -3,7 +3,8 @@
 //! quasi-static results stay: peak strength and E within the tolerances
 //! below on the same small specimen (radii ×3, ~400 particles).
 
-use frostrock_dem::{pack, ucs, PackParams, UcsParams};
+mod common;
+use frostrock_dem::{pack, ucs, MaterialParams, PackParams, UcsParams};
 
 #[test]
 fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
@@ -69,4 +70,60 @@ fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
     assert!(dp < 0.03, "peak moved by {:.2} %", 100.0 * dp);
     assert!(de < 0.03, "E moved by {:.2} %", 100.0 * de);
     assert!(b.notes.iter().any(|n| n.contains("selective mass scaling")));
+}
+
+#[test]
+fn the_target_step_is_kept_when_a_particle_gains_contacts() {
+    use frostrock_dem::solver::{Solver, SolverConfig};
+    use frostrock_dem::{Phase, Vec3};
+    // Three rock spheres in a row, the outer two closing on the middle one
+    // (which drifts sideways), stopped before they touch. Apart, each
+    // particle's own step is that of one virtual contact; once both
+    // neighbours are in its Verlet list the middle one's stiffness doubles
+    // and its own step falls by √2 (it does with no scaling). Selective
+    // scaling must then raise its inertia again, so the step never falls
+    // below the target, and book the kinetic energy the extra inertia adds
+    // at the middle one's velocity, so the energy balance still closes.
+    let r = 1e-3;
+    let mut p = common::particles(&[
+        (Vec3::new(-2.0 * r - 4e-4, 0.0, 0.0), r, Phase::Rock),
+        (Vec3::ZERO, r, Phase::Rock),
+        (Vec3::new(2.0 * r + 4e-4, 0.0, 0.0), r, Phase::Rock),
+    ]);
+    p.velocity_m_per_s[0] = Vec3::new(0.5, 0.0, 0.0);
+    p.velocity_m_per_s[1] = Vec3::new(0.0, 0.1, 0.0);
+    p.velocity_m_per_s[2] = Vec3::new(-0.5, 0.0, 0.0);
+    let mut c = SolverConfig::for_particles(&p);
+    c.damping = 0.0;
+    c.mass_scaling_gain = 1.6;
+    let mut s = Solver::new(p, Vec::new(), Vec::new(), MaterialParams::default(), 0.0, c)
+        .expect("solver builds");
+    let dt0 = s.dt_s;
+    let start = s.mass_scaling;
+    let mut lowest = dt0;
+    for _ in 0..1_000 {
+        s.step().unwrap();
+        lowest = lowest.min(s.dt_s);
+    }
+    let now = s.mass_scaling;
+    assert!(
+        lowest >= dt0 * (1.0 - 1e-9),
+        "step {dt0:e} fell to {lowest:e}"
+    );
+    assert!(
+        now.largest_factor > 1.9 * start.largest_factor,
+        "the middle particle was lifted again: {start:?} -> {now:?}"
+    );
+    let e = s.energy();
+    let d = s.dissipation();
+    assert!(
+        d.external_j > 0.01 * d.input_j(),
+        "the lift's energy is booked: {d:?}"
+    );
+    assert!(e.contact_j == 0.0, "the spheres must not touch yet");
+    let residual = d.residual_j(&e).abs() / d.input_j();
+    assert!(
+        residual < 1e-12,
+        "energy balance residual {residual:e} of the input"
+    );
 }

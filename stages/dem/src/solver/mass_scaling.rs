@@ -12,6 +12,13 @@
 //! mass reported; e.g. LS-DYNA's `*CONTROL_TIMESTEP` with DT2MS) applied to
 //! particles; in DEM it is a local form of density scaling (PFC).
 //!
+//! The target is kept through the run: at each neighbour rebuild a particle
+//! whose own step new contacts or wall candidates have put below it gets
+//! the inertia to reach it again (factors only grow; velocities stay, as in
+//! PFC's density scaling, and the kinetic energy added is booked as an
+//! external change). Before session 15 the factors were fixed at the start
+//! and the step fell to 1.36–1.42× instead of the 1.6× asked for.
+//!
 //! What it changes: inertia only (the particles' physical mass, used for heat
 //! capacity and reports, stays). Quasi-static results (static equilibrium)
 //! do not depend on inertia; the dynamic response does, so a stage that
@@ -62,15 +69,9 @@ pub fn selective_factors(own_dt_s: &[f64], mass_kg: &[f64], gain: f64) -> (Vec<f
         gain: gain.max(1.0),
         ..MassScaling::NONE
     };
-    let dt_min = own_dt_s
-        .iter()
-        .cloned()
-        .filter(|d| d.is_finite() && *d > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    if gain <= 1.0 || !dt_min.is_finite() {
+    let Some(target) = target_dt(own_dt_s, gain) else {
         return (f, rep);
-    }
-    let target = gain * dt_min;
+    };
     let total: f64 = mass_kg.iter().sum();
     let mut added = 0.0;
     for ((fi, &d), &m) in f.iter_mut().zip(own_dt_s).zip(mass_kg) {
@@ -86,11 +87,42 @@ pub fn selective_factors(own_dt_s: &[f64], mass_kg: &[f64], gain: f64) -> (Vec<f
     (f, rep)
 }
 
+/// The target step of gain `gain` over the smallest finite own step
+/// `own_dt_s`, s; None when nothing is scaled.
+pub fn target_dt(own_dt_s: &[f64], gain: f64) -> Option<f64> {
+    let dt_min = own_dt_s
+        .iter()
+        .cloned()
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    (gain > 1.0 && dt_min.is_finite()).then_some(gain * dt_min)
+}
+
+/// What the factors `factor` did against `base` (the factors before any
+/// selective scaling) for physical masses `mass_kg` at gain `gain`.
+pub fn report(mass_kg: &[f64], base: &[f64], factor: &[f64], gain: f64) -> MassScaling {
+    let mut rep = MassScaling {
+        gain,
+        ..MassScaling::NONE
+    };
+    let (mut total, mut added) = (0.0, 0.0);
+    for ((&m, &b), &f) in mass_kg.iter().zip(base).zip(factor) {
+        total += m * b;
+        if f > b {
+            added += m * (f - b);
+            rep.scaled_particles += 1;
+            rep.largest_factor = rep.largest_factor.max(f / b);
+        }
+    }
+    rep.added_mass_fraction = if total > 0.0 { added / total } else { 0.0 };
+    rep
+}
+
 /// The stage note for `m`, or None when nothing was scaled.
 pub fn note(m: &MassScaling) -> Option<String> {
     (m.scaled_particles > 0).then(|| {
         format!(
-            "selective mass scaling (target time step ×{:.2} the unscaled one at the start; new contacts lower it during the run): the inertial mass of {} particles raised by up to ×{:.2}, +{:.2} % of the specimen's mass; quasi-static results do not depend on inertia",
+            "selective mass scaling (target time step ×{:.2} the unscaled one at the start, kept through the run: a particle that new contacts put below it gets more inertia at the next neighbour rebuild): the inertial mass of {} particles raised by up to ×{:.2}, +{:.2} % of the specimen's mass; quasi-static results do not depend on inertia",
             m.gain,
             m.scaled_particles,
             m.largest_factor,
