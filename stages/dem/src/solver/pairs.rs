@@ -56,35 +56,30 @@ impl SideOut {
     /// rounded to the nearest f32.
     #[inline(always)]
     pub fn new(force_n: Vec3, torque_second: Vec3) -> SideOut {
+        let narrow = |v: Vec3| [v.x as f32, v.y as f32, v.z as f32];
         SideOut {
-            force_n: [force_n.x as f32, force_n.y as f32, force_n.z as f32],
-            torque_n_m: [
-                torque_second.x as f32,
-                torque_second.y as f32,
-                torque_second.z as f32,
-            ],
+            force_n: narrow(force_n),
+            torque_n_m: narrow(torque_second),
         }
     }
 
     /// Force, N (exact in f64).
     #[inline(always)]
     pub fn force(&self) -> Vec3 {
-        Vec3::new(
-            self.force_n[0] as f64,
-            self.force_n[1] as f64,
-            self.force_n[2] as f64,
-        )
+        widen(self.force_n)
     }
 
     /// Torque, N·m (exact in f64).
     #[inline(always)]
     pub fn torque(&self) -> Vec3 {
-        Vec3::new(
-            self.torque_n_m[0] as f64,
-            self.torque_n_m[1] as f64,
-            self.torque_n_m[2] as f64,
-        )
+        widen(self.torque_n_m)
     }
+}
+
+/// An f32 vector as f64 (exact).
+#[inline(always)]
+fn widen([x, y, z]: [f32; 3]) -> Vec3 {
+    Vec3::new(f64::from(x), f64::from(y), f64::from(z))
 }
 
 /// True when a pair that neither touches nor has an intact bond still holds
