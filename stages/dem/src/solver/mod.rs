@@ -362,53 +362,10 @@ impl Solver {
         }
         self.wall_ref = self.walls.iter().map(wall_point).collect();
         self.ext_force.iter_mut().for_each(|f| *f = Vec3::ZERO);
-        self.relift_masses();
+        mass_scaling::relift(self);
         self.set_time_step()?;
         self.stale = false;
         Ok(())
-    }
-
-    /// Selective mass scaling kept at its target: contacts and wall
-    /// candidates found since the last rebuild can put a particle's own step
-    /// below the target, so its inertial mass is raised to reach it again
-    /// (factors only grow). Its velocities stay, as in PFC's density
-    /// scaling, and the kinetic energy this adds is booked as an external
-    /// change, so the energy balance stays closed.
-    fn relift_masses(&mut self) {
-        let target = self.mass_target.0;
-        if target <= 0.0 {
-            return;
-        }
-        let own = stability::per_particle_critical_dt(self);
-        let p = &self.particles;
-        let mut added_j = 0.0;
-        let mut lifted = false;
-        for (i, &d) in own.iter().enumerate() {
-            // Below the target by more than the rounding of the last lift.
-            if d.is_finite() && d > 0.0 && d < target * (1.0 - 1e-12) {
-                let r = target / d;
-                let k = r * r;
-                let m = p.mass_kg[i] * self.mass_factor[i];
-                let e = 0.5 * m * p.velocity_m_per_s[i].norm2()
-                    + 0.5
-                        * p.inertia(i)
-                        * self.mass_factor[i]
-                        * p.angular_velocity_rad_per_s[i].norm2();
-                added_j += (k - 1.0) * e;
-                self.mass_factor[i] *= k;
-                lifted = true;
-            }
-        }
-        if lifted {
-            self.energy_budget_j += added_j;
-            self.dissipation.external_j += added_j;
-            self.mass_scaling = mass_scaling::report(
-                &p.mass_kg,
-                &self.mass_target.1,
-                &self.mass_factor,
-                self.mass_scaling.gain,
-            );
-        }
     }
 
     /// The critical time step of the current state and the step taken from
