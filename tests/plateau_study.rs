@@ -122,7 +122,8 @@ fn the_mini_study_runs_end_to_end_and_reruns_from_cache() {
     assert_eq!(spec.len(), 2);
     assert!(spec.iter().all(|r| r["ucs_pa"].as_f64().unwrap() > 10e6));
     // The 20 °C specimen carries the calibrated bond set: the lab's 40.0 MPa
-    // and 4.0 GPa within the calibration's 5 %.
+    // and 4.0 GPa within the brief's 5 % (the calibration reaches 2.5 %; the
+    // static test, on the frozen specimen, is a new realization of it).
     let warm = spec
         .iter()
         .find(|r| r["case"]["temperature_c"].as_f64() == Some(20.0))

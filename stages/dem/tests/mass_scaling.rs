@@ -1,23 +1,24 @@
-//! Selective mass scaling in `dem.ucs` (solver::mass_scaling): the time step
-//! grows by the gain, the run takes ~1/gain of the steps, and the
-//! quasi-static results stay: peak strength and E within the tolerances
-//! below on the same small specimen (radii ×3, ~400 particles).
+//! Selective mass scaling in `dem.ucs` (solver::mass_scaling): the mean
+//! time step grows by the gain, and the quasi-static results stay: peak
+//! strength and E within the tolerances below on small specimens (radii ×3,
+//! ~400 particles).
 
 mod common;
 use frostrock_dem::{pack, ucs, MaterialParams, PackParams, UcsParams};
 
-#[test]
-fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
+/// One specimen (pack seed `seed`) taken to failure without and with
+/// selective mass scaling at gain 1.6.
+fn scaled_and_not(seed: u64) -> [frostrock_dem::UcsResult; 2] {
     let sp = pack(
         &PackParams {
             radius_scale: 3.0,
             ..Default::default()
         },
-        1,
+        seed,
         &mut (),
     )
     .unwrap();
-    let run = |gain: f64| {
+    [1.0, 1.6].map(|gain| {
         ucs(
             &UcsParams {
                 strain_rate_per_s: 2.0,
@@ -28,48 +29,75 @@ fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
             &mut (),
         )
         .unwrap()
-    };
-    let a = run(1.0);
-    let b = run(1.6);
-    assert_eq!(a.mass_scaling.scaled_particles, 0);
-    let m = b.mass_scaling;
+    })
+}
+
+#[test]
+fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
+    // Three specimens: a ~400-particle specimen's peak is one realization
+    // of a chaotic failure, and the scaled run is another trajectory of
+    // it. Over eight specimens the scaled peak moved by 0.0-0.3 % on seven
+    // and by 4.1 % on one (docs/dem.md, "Mass scaling"), so the peak is
+    // judged by the median over the specimens, E (before any failure) and
+    // the step count on each.
+    let mut peak_moves = Vec::new();
+    for seed in 1..=3 {
+        let [a, b] = scaled_and_not(seed);
+        assert_eq!(a.mass_scaling.scaled_particles, 0);
+        let m = b.mass_scaling;
+        assert!(
+            m.scaled_particles > 0 && m.added_mass_fraction > 0.0,
+            "{m:?}"
+        );
+        eprintln!(
+            "seed {seed}: steps {} -> {}, dt {:.4e} -> {:.4e}, peak {:.3} -> {:.3} MPa, E {:.3} -> {:.3} GPa, {m:?}",
+            a.steps,
+            b.steps,
+            a.time_step_s,
+            b.time_step_s,
+            a.peak_stress_pa * 1e-6,
+            b.peak_stress_pa * 1e-6,
+            a.youngs_modulus_window_pa.unwrap() * 1e-9,
+            b.youngs_modulus_window_pa.unwrap() * 1e-9
+        );
+        // The gain lifts the starting step; contacts that form under load
+        // then lower the unscaled run's step, while the scaled run keeps
+        // its target (the re-lift), so the gain is judged end to end on
+        // the mean step (simulated time over steps; the step counts also
+        // hold the post-peak, as long as each failure takes): the gain
+        // within 3 % (1.574-1.618 over 15 specimens; without the re-lift
+        // the scaled step falls as contacts form: 1.548 on one, failed).
+        let mean_dt = |r: &frostrock_dem::UcsResult| {
+            r.curve.time_s.last().copied().unwrap_or(0.0) / r.steps as f64
+        };
+        let gain = mean_dt(&b) / mean_dt(&a);
+        eprintln!("seed {seed}: mean step gain {gain:.4}");
+        assert!(
+            (1.552..1.648).contains(&gain),
+            "seed {seed}: mean time step {:.4e} -> {:.4e} s: gain {gain}, asked 1.6",
+            mean_dt(&a),
+            mean_dt(&b)
+        );
+        assert!(
+            b.time_step_s > 1.3 * a.time_step_s,
+            "seed {seed}: time step {} -> {}",
+            a.time_step_s,
+            b.time_step_s
+        );
+        let ea = a.youngs_modulus_window_pa.unwrap();
+        let de = (b.youngs_modulus_window_pa.unwrap() - ea).abs() / ea;
+        assert!(de < 0.01, "seed {seed}: E moved by {:.2} %", 100.0 * de);
+        assert!(b.notes.iter().any(|n| n.contains("selective mass scaling")));
+        let dp = (b.peak_stress_pa - a.peak_stress_pa).abs() / a.peak_stress_pa;
+        assert!(dp < 0.08, "seed {seed}: peak moved by {:.2} %", 100.0 * dp);
+        peak_moves.push(dp);
+    }
+    peak_moves.sort_by(f64::total_cmp);
     assert!(
-        m.scaled_particles > 0 && m.added_mass_fraction > 0.0,
-        "{m:?}"
+        peak_moves[1] < 0.01,
+        "median peak move {:.2} % (all: {peak_moves:?})",
+        100.0 * peak_moves[1]
     );
-    eprintln!(
-        "steps {} -> {}, dt {:.4e} -> {:.4e}, peak {:.3} -> {:.3} MPa, E {:.3} -> {:.3} GPa, {m:?}",
-        a.steps,
-        b.steps,
-        a.time_step_s,
-        b.time_step_s,
-        a.peak_stress_pa * 1e-6,
-        b.peak_stress_pa * 1e-6,
-        a.youngs_modulus_window_pa.unwrap() * 1e-9,
-        b.youngs_modulus_window_pa.unwrap() * 1e-9
-    );
-    // The gain lifts the starting step; contacts that form or open under
-    // load then move each run's step (the reported one is the last), so
-    // the gain is judged end to end: the run takes 1/gain of the steps.
-    let step_ratio = b.steps as f64 / a.steps as f64;
-    assert!(
-        (step_ratio * 1.6 - 1.0).abs() < 0.08,
-        "steps {} -> {}: ratio {step_ratio}, 1/gain 0.625",
-        a.steps,
-        b.steps
-    );
-    assert!(
-        b.time_step_s > 1.3 * a.time_step_s,
-        "time step {} -> {}",
-        a.time_step_s,
-        b.time_step_s
-    );
-    let dp = (b.peak_stress_pa - a.peak_stress_pa).abs() / a.peak_stress_pa;
-    let ea = a.youngs_modulus_window_pa.unwrap();
-    let de = (b.youngs_modulus_window_pa.unwrap() - ea).abs() / ea;
-    assert!(dp < 0.03, "peak moved by {:.2} %", 100.0 * dp);
-    assert!(de < 0.03, "E moved by {:.2} %", 100.0 * de);
-    assert!(b.notes.iter().any(|n| n.contains("selective mass scaling")));
 }
 
 #[test]

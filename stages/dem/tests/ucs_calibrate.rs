@@ -45,8 +45,13 @@ fn specimen() -> frostrock_dem::Specimen {
 fn ucs_gives_a_quasi_static_brittle_curve_with_sane_moduli() {
     let sp = specimen();
     let mut rec = Recorder::default();
+    // 1 /s: at the pipelines' 2 /s the largest platen mismatch of a
+    // ~400-particle specimen is one bond break near a platen before the
+    // peak, 0.9-5.0 % over ten specimens (docs/dem.md, "Accuracy"): at the
+    // 5 % tolerance. At 1 /s it is 0.15-2.0 %. (The pipelines' ~1,400-
+    // particle specimens give 0.8-1.9 % at 2 /s.)
     let up = UcsParams {
-        strain_rate_per_s: 2.0,
+        strain_rate_per_s: 1.0,
         ..Default::default()
     };
     let r = ucs(&up, &sp, &mut rec).unwrap();
@@ -65,15 +70,7 @@ fn ucs_gives_a_quasi_static_brittle_curve_with_sane_moduli() {
     assert!(r.tensile_cracks > r.shear_cracks);
     assert!(r.curve.axial_stress_pa.iter().all(|x| x.is_finite()));
     // Deterministic (and the observer changes nothing): a silent rerun gives the same bits.
-    let r2 = ucs(
-        &UcsParams {
-            strain_rate_per_s: 2.0,
-            ..Default::default()
-        },
-        &sp,
-        &mut (),
-    )
-    .unwrap();
+    let r2 = ucs(&up, &sp, &mut ()).unwrap();
     assert_eq!(
         serde_json::to_string(&r).unwrap(),
         serde_json::to_string(&r2).unwrap()
