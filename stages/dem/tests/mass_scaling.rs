@@ -37,9 +37,9 @@ fn gain_cuts_the_steps_and_keeps_peak_and_modulus() {
     // Three specimens: a ~400-particle specimen's peak is one realization
     // of a chaotic failure, and the scaled run is another trajectory of
     // it. Over eight specimens the scaled peak moved by 0.0-0.3 % on seven
-    // and by 4.1 % on one (docs/dem.md, "Mass scaling"), so the peak is
-    // judged by the median over the specimens, E (before any failure) and
-    // the step count on each.
+    // and by 4.1 % on one (docs/dem.md, "Tests that must hold on any
+    // realization"), so the peak is judged by the median over the
+    // specimens; E (before any failure) and the mean time step on each.
     let mut peak_moves = Vec::new();
     for seed in 1..=3 {
         let [a, b] = scaled_and_not(seed);
