@@ -199,6 +199,14 @@ fn bench_dem_quotes_the_median_run_and_one_final_state_at_any_thread_count() {
     assert_eq!(one["runs_bit_identical"], true);
     let digest = one["state_blake3"].as_str().unwrap().to_owned();
     assert_eq!(digest.len(), 64);
+    // The rate carries the CPU it was measured on (Linux: /proc/cpuinfo).
+    if let Ok(info) = std::fs::read_to_string("/proc/cpuinfo") {
+        if info.lines().any(|l| l.starts_with("model name")) {
+            let cpu = one["cpu_model"].as_str().expect("cpu_model in the report");
+            let name = cpu.split(" (family").next().unwrap_or_default();
+            assert!(!name.is_empty() && info.contains(name), "{cpu}");
+        }
+    }
     for threads in ["2", "4"] {
         assert_eq!(
             bench(threads)["state_blake3"].as_str(),

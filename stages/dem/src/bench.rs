@@ -129,6 +129,11 @@ pub struct BenchReport {
     /// Whether every run ended in the state of `state_blake3` (false is a
     /// determinism bug; the command then fails).
     pub runs_bit_identical: bool,
+    /// The CPU that ran it (`model name` of /proc/cpuinfo; None where
+    /// unavailable): rates are a property of the machine as much as of the
+    /// code, so a quoted rate carries its CPU.
+    #[serde(default)]
+    pub cpu_model: Option<String>,
 }
 
 /// Parse a packing of whitespace-separated `x y z r` rows in metres (`#` starts
@@ -372,6 +377,27 @@ pub fn bench(
         pair_kernel: crate::solver::pairs::pair_kernel().name().to_string(),
         state_blake3: runs[0].digest.to_hex().to_string(),
         runs_bit_identical,
+        cpu_model: cpu_model(),
+    })
+}
+
+/// The CPU's model name with its family and model numbers (Linux
+/// /proc/cpuinfo, first processor), e.g. `AMD EPYC (family 26, model 2)`:
+/// a virtual machine's name alone may not tell one generation from another.
+fn cpu_model() -> Option<String> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let field = |key: &str| {
+        info.lines()
+            .find_map(|l| {
+                let (k, v) = l.split_once(':')?;
+                (k.trim() == key).then(|| v.trim().to_string())
+            })
+            .filter(|v| !v.is_empty())
+    };
+    let name = field("model name")?;
+    Some(match (field("cpu family"), field("model")) {
+        (Some(family), Some(model)) => format!("{name} (family {family}, model {model})"),
+        _ => name,
     })
 }
 
