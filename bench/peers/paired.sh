@@ -45,3 +45,5 @@ rs = sorted(f / l for f, l in rows)
 print(f"medians: frostrock {statistics.median(fs):.3e}, lammps {statistics.median(ls):.3e}; "
       f"ratio median {statistics.median(rs):.3f} (range {rs[0]:.3f}-{rs[-1]:.3f})")
 PY
+# the machine the ratio belongs to (frostrock's report names its CPU)
+python3 -c "import json;print('cpu:', json.load(open('$work/fr.json')).get('cpu_model') or 'unknown')"

@@ -61,4 +61,5 @@ for t in (1, 2):
         show("yade", t, r["particles"], r["steps"], r["wall_s"], r.get("cpu_s"))
     else:
         print("yade %d: failed, see %s/yade_%d.out" % (t, work, t))
+print("cpu:", json.load(open(f"{work}/frostrock_1.json")).get("cpu_model") or "unknown")
 PY
