@@ -118,8 +118,9 @@ pub struct BenchReport {
     pub setup_s: f64,
     /// Time step, s.
     pub time_step_s: f64,
-    /// The pair kernel that ran: `packet-avx2` or `scalar` (same bits; the
-    /// environment variable `FROSTROCK_DEM_SCALAR` forces the scalar one).
+    /// The pair kernel that ran: `packet-avx512vl`, `packet-avx2` or
+    /// `scalar` (same bits; the environment variable `FROSTROCK_DEM_SCALAR`
+    /// forces the scalar one, `FROSTROCK_DEM_AVX2` the AVX2 build).
     pub pair_kernel: String,
     /// BLAKE3 of the state after the timed steps ([`crate::solver::Solver::state_words`]
     /// as little-endian bytes), hex. The same at any thread count, with either

@@ -7,7 +7,7 @@
 //! Local damping (Cundall; Potyondy & Cundall 2004 eq. 4): F_d = −α·|F|·sign(v)
 //! per component, α = 0.7 by default.
 
-use super::pairs::{pair_kernel, PairKernel, PairLinks, SideOut};
+use super::pairs::{pair_kernel, PairLinks, SideOut};
 use super::par::STEP_CHUNK;
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;
@@ -126,7 +126,7 @@ pub fn integrate(p: &mut ParticleSet, inp: &IntegrateInput) -> IntegrateFlags {
         firsts: &inp.pairs.2[..n],
         xref: (inp.verlet_ref.len() == n).then_some(inp.verlet_ref),
     };
-    let vector = pair_kernel() == PairKernel::PacketAvx2;
+    let vector = pair_kernel().is_packet();
     let parts: Vec<IntegrateFlags> = p
         .position_m
         .par_chunks_mut(STEP_CHUNK)

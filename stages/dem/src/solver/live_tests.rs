@@ -40,7 +40,7 @@ impl SkipTally {
 
 #[test]
 fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
-    if super::pairs::pair_kernel() != super::pairs::PairKernel::PacketAvx2 {
+    if !super::pairs::pair_kernel().is_packet() {
         eprintln!("no packet kernel on this CPU: the kept lists are not used");
         return;
     }
@@ -98,7 +98,7 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
 /// gap bound. Every pair must touch at the step a rescan finds it touching.
 #[test]
 fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
-    if super::pairs::pair_kernel() != super::pairs::PairKernel::PacketAvx2 {
+    if !super::pairs::pair_kernel().is_packet() {
         eprintln!("no packet kernel on this CPU: the kept lists are not used");
         return;
     }

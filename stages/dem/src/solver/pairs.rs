@@ -428,29 +428,45 @@ pub(super) struct Chunk<'a> {
 }
 
 /// Run one chunk: the packet kernel ([`super::pair_packet`], four pairs a
-/// time in 256-bit lanes) where the CPU has AVX2, else the scalar loop.
+/// time in 256-bit lanes) where the CPU has AVX2, built with AVX-512F/VL
+/// too where the CPU has those; else the scalar loop.
 ///
-/// NOTE: both give the same bits: Rust never contracts a·b + c into an FMA,
+/// NOTE: all give the same bits: Rust never contracts a·b + c into an FMA,
 /// every operation stays IEEE-rounded, and the packet kernel does the scalar
-/// operations lane by lane in the scalar order (test below).
+/// operations lane by lane in the scalar order (test below). The AVX-512
+/// build is the same source: the compiler may encode it with 32 vector
+/// registers and mask registers, never with other arithmetic.
 fn run_chunk(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
     #[cfg(target_arch = "x86_64")]
     {
-        if pair_kernel() == PairKernel::PacketAvx2 {
+        match pair_kernel() {
+            // SAFETY: the CPU supports AVX2, AVX-512F and AVX-512VL (checked
+            // by `pair_kernel`).
+            PairKernel::PacketAvx512 => return unsafe { run_chunk_avx512(p, inp, ch) },
             // SAFETY: the CPU supports AVX2 (checked by `pair_kernel`).
-            return unsafe { run_chunk_avx2(p, inp, ch) };
+            PairKernel::PacketAvx2 => return unsafe { run_chunk_avx2(p, inp, ch) },
+            PairKernel::Scalar => {}
         }
     }
     chunk_body(p, inp, ch)
 }
 
 /// Environment variable that forces the scalar pair kernel when set (for
-/// side-by-side timing; both kernels give the same bits).
+/// side-by-side timing; every kernel gives the same bits).
 pub const SCALAR_KERNEL_ENV: &str = "FROSTROCK_DEM_SCALAR";
+
+/// Environment variable that keeps the packet kernel to its AVX2 build on a
+/// CPU with AVX-512 too (for side-by-side timing; the same bits).
+pub const AVX2_KERNEL_ENV: &str = "FROSTROCK_DEM_AVX2";
 
 /// Which code runs the pair pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PairKernel {
+    /// Four pairs at a time in 256-bit lanes, the packet kernel built with
+    /// AVX-512F and AVX-512VL enabled as well: 32 vector registers, fewer
+    /// spills (1.05–1.12× at 65,004 particles on a Zen 5, `docs/dem-speed.md`,
+    /// "Session 17").
+    PacketAvx512,
     /// Four pairs at a time in 256-bit lanes ([`super::pair_packet`]).
     PacketAvx2,
     /// One pair at a time.
@@ -461,9 +477,16 @@ impl PairKernel {
     /// Name for reports.
     pub fn name(self) -> &'static str {
         match self {
+            PairKernel::PacketAvx512 => "packet-avx512vl",
             PairKernel::PacketAvx2 => "packet-avx2",
             PairKernel::Scalar => "scalar",
         }
+    }
+
+    /// Whether it is a build of the packet kernel (the vector integrate
+    /// pass and the kept live lists go with it).
+    pub fn is_packet(self) -> bool {
+        self != PairKernel::Scalar
     }
 }
 
@@ -477,6 +500,12 @@ pub fn pair_kernel() -> PairKernel {
             if std::arch::is_x86_feature_detected!("avx2")
                 && std::env::var_os(SCALAR_KERNEL_ENV).is_none()
             {
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                    && std::env::var_os(AVX2_KERNEL_ENV).is_none()
+                {
+                    return PairKernel::PacketAvx512;
+                }
                 return PairKernel::PacketAvx2;
             }
         }
@@ -488,6 +517,14 @@ pub fn pair_kernel() -> PairKernel {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn run_chunk_avx2(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
+    super::pair_packet::packet_body(p, inp, ch)
+}
+
+/// The packet kernel compiled for AVX2 with AVX-512F and AVX-512VL: the same
+/// 256-bit source, encoded with EVEX (32 vector registers, mask registers).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512vl")]
+unsafe fn run_chunk_avx512(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
     super::pair_packet::packet_body(p, inp, ch)
 }
 

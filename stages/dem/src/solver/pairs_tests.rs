@@ -85,6 +85,9 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
         eprintln!("no AVX2 on this CPU: only the generic path exists");
         return;
     }
+    // The AVX-512 build is compared too where the CPU has it.
+    let wide = std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512vl");
     // Touching along x and y, 0.03 mm apart (bonded, open) along z.
     let mut s = crate::solver::test_scenes::bonded_lattice(14, 1.95e-3, 4e-5, 2.0, 7);
     assert!(s.links.chunk_particle.len() > 3, "several chunks");
@@ -100,6 +103,16 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
         let generic = run_all(&s, chunk_body);
         let packet = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
         assert!(generic.bits == packet.bits, "the kernels differ");
+        if wide {
+            // SAFETY: the CPU has AVX2, AVX-512F and AVX-512VL (checked above).
+            let packet512 = run_all(&s, |p, i, c| unsafe { run_chunk_avx512(p, i, c) });
+            assert!(
+                generic.bits == packet512.bits,
+                "the AVX-512 build of the packet kernel differs"
+            );
+            assert_eq!(generic.broken, packet512.broken);
+            assert_eq!(generic.friction_j.to_bits(), packet512.friction_j.to_bits());
+        }
         broken += generic.broken;
         sliding += (generic.friction_j > 0.0) as usize;
         open_bonds += s
@@ -129,7 +142,7 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
             .count();
     }
     eprintln!(
-        "compared passes: {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs, {skipped} skipped pairs"
+        "compared passes (AVX-512 build too: {wide}): {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs, {skipped} skipped pairs"
     );
     assert!(
         broken > 0 && sliding > 0 && open_bonds > 0 && skipped > 0,
