@@ -464,8 +464,8 @@ pub const AVX2_KERNEL_ENV: &str = "FROSTROCK_DEM_AVX2";
 pub enum PairKernel {
     /// Four pairs at a time in 256-bit lanes, the packet kernel built with
     /// AVX-512F and AVX-512VL enabled as well: 32 vector registers, fewer
-    /// spills (1.05–1.12× at 65,004 particles on a Zen 5, `docs/dem-speed.md`,
-    /// "Session 17").
+    /// spills (1.045–1.054× at 65,004 particles on 2 threads of a Zen 5,
+    /// medians of alternated rounds, `docs/dem-speed.md`, "Session 17").
     PacketAvx512,
     /// Four pairs at a time in 256-bit lanes ([`super::pair_packet`]).
     PacketAvx2,
@@ -491,7 +491,9 @@ impl PairKernel {
 }
 
 /// The pair kernel of this process: the packet kernel where the CPU has AVX2
-/// and [`SCALAR_KERNEL_ENV`] is not set (decided once).
+/// and [`SCALAR_KERNEL_ENV`] is not set, in its AVX-512 build where the CPU
+/// also has AVX-512F and AVX-512VL and [`AVX2_KERNEL_ENV`] is not set
+/// (decided once).
 pub fn pair_kernel() -> PairKernel {
     static KERNEL: std::sync::OnceLock<PairKernel> = std::sync::OnceLock::new();
     *KERNEL.get_or_init(|| {
