@@ -209,10 +209,15 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                     .map(|r| format!("{r:.3e}"))
                     .collect();
                 println!(
-                    "DEM: {} particles, {} bonds, {} steps on {} threads, median of {} runs: {:.3} s wall, particle_steps_per_s = {:.3e}\n  runs: {}\n  phases: neighbours {:.0} %, contacts {:.0} %, bonds {:.0} %, walls {:.0} %, thermal {:.0} %, integrate {:.0} %; pair kernel {}\n  final state blake3 {}\n  cpu: {}",
+                    "DEM: {} particles, {} bonds, {} steps on {} threads, median of {} runs: {:.3} s wall, particle_steps_per_s = {:.3e}\n  runs: {}\n  phases: neighbours {:.0} %, contacts {:.0} %, bonds {:.0} %, walls {:.0} %, thermal {:.0} %, integrate {:.0} %; pair kernel {}, integrate prefetch {}\n  final state blake3 {}\n  cpu: {}",
                     report.particles, report.bonds, report.steps, report.threads, report.runs, report.wall_s, report.particle_steps_per_s,
                     each.join(" "),
                     100.0 * p.neighbours_s / total, 100.0 * p.contacts_s / total, 100.0 * p.bonds_s / total, 100.0 * p.walls_s / total, 100.0 * p.thermal_s / total, 100.0 * p.integrate_s / total, report.pair_kernel,
+                    match report.integrate_prefetch {
+                        Some(true) => "on (timed both ways)",
+                        Some(false) => "off (timed both ways)",
+                        None => "not chosen",
+                    },
                     report.state_blake3,
                     report.cpu_model.as_deref().unwrap_or("unknown")
                 );

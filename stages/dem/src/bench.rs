@@ -135,6 +135,11 @@ pub struct BenchReport {
     /// code, so a quoted rate carries its CPU.
     #[serde(default)]
     pub cpu_model: Option<String>,
+    /// Whether the median run's integrate pass prefetched after timing it
+    /// both ways (`Solver::integrate_prefetch`; None below the prefetch
+    /// threshold or when the run ended during the trial).
+    #[serde(default)]
+    pub integrate_prefetch: Option<bool>,
 }
 
 /// Parse a packing of whitespace-separated `x y z r` rows in metres (`#` starts
@@ -286,6 +291,7 @@ struct Run {
     verlet_pairs: u64,
     touching_contacts: u64,
     time_step_s: f64,
+    integrate_prefetch: Option<bool>,
     digest: blake3::Hash,
 }
 
@@ -330,6 +336,7 @@ fn timed_run(spec: &Specimen, params: &BenchParams) -> Result<Run, DemError> {
         verlet_pairs: s.contacts.pairs.len() as u64,
         touching_contacts: s.contact_count() as u64,
         time_step_s: s.dt_s,
+        integrate_prefetch: s.integrate_prefetch(),
         digest: hasher.finalize(),
     })
 }
@@ -379,6 +386,7 @@ pub fn bench(
         state_blake3: runs[0].digest.to_hex().to_string(),
         runs_bit_identical,
         cpu_model: cpu_model(),
+        integrate_prefetch: m.integrate_prefetch,
     })
 }
 

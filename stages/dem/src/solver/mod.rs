@@ -28,6 +28,7 @@ mod pair_packet;
 pub mod pairs;
 pub mod par;
 mod prefetch;
+mod prefetch_choice;
 pub mod stability;
 pub mod thermal;
 pub mod walls;
@@ -250,6 +251,9 @@ pub struct Solver {
     /// Largest 2·(d + g) of any step since the Verlet list's build, m:
     /// how far a pair's gap may have closed since ([`live`]).
     reach_m: f64,
+    /// Whether the integrate pass prefetches, chosen by timing it
+    /// ([`prefetch_choice`]; a hint, so the state is the same either way).
+    integrate_prefetch: prefetch_choice::PrefetchChoice,
 }
 
 impl Solver {
@@ -304,6 +308,7 @@ impl Solver {
             moved2: None,
             live: Vec::new(),
             reach_m: 0.0,
+            integrate_prefetch: prefetch_choice::PrefetchChoice::default(),
         };
         s.rebuild()?;
         if s.config.mass_scaling_gain > 1.0 {
@@ -470,9 +475,14 @@ impl Solver {
             domain: self.config.domain,
             mass_factor: &self.mass_factor,
             verlet_ref: self.verlet.reference_positions(),
-            prefetch,
+            prefetch: prefetch && self.integrate_prefetch.next(),
         };
+        let t_integrate = Instant::now();
         let flags = integrate::integrate(&mut self.particles, &inp);
+        if prefetch {
+            self.integrate_prefetch
+                .record(t_integrate.elapsed().as_secs_f64());
+        }
         self.moved2 = (inp.verlet_ref.len() == self.particles.len()).then_some(flags.moved2_m2);
         self.dissipation.damping_translational_j += flags.damping_translational_j;
         self.dissipation.damping_rotational_j += flags.damping_rotational_j;
@@ -563,6 +573,15 @@ impl Solver {
                 walls::WallShape::Cylinder { .. } => 0.0,
             })
             .fold(0.0, f64::max)
+    }
+
+    /// Whether the integrate pass prefetches, as chosen by timing it on this
+    /// machine (`prefetch_choice`): None below the prefetch threshold
+    /// or while the trial runs. The state is the same either way.
+    pub fn integrate_prefetch(&self) -> Option<bool> {
+        (self.particles.len() >= prefetch::PREFETCH_MIN_PARTICLES)
+            .then(|| self.integrate_prefetch.chosen())
+            .flatten()
     }
 
     /// Cumulative energy put in and dissipated since the solver was built

@@ -14,7 +14,9 @@
 //! - 8,701 (~9 MB, inside the L3 cache): 8 % slower at 1 thread, from the
 //!   extra instructions.
 //!
-//! So the solver prefetches from [`PREFETCH_MIN_PARTICLES`] up.
+//! So the solver prefetches from [`PREFETCH_MIN_PARTICLES`] up: the pair
+//! pass always, the integrate pass where timing it shows the hint helps
+//! ([`super::prefetch_choice`]: on session 17's Zen 5 it did not).
 
 /// Particle count from which the pair and integrate passes prefetch.
 pub const PREFETCH_MIN_PARTICLES: usize = 40_000;
