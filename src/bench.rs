@@ -216,7 +216,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                     match report.integrate_prefetch {
                         Some(true) => "on (timed both ways)",
                         Some(false) => "off (timed both ways)",
-                        None => "not chosen",
+                        None => "not used (below 40,000 particles, or the run ended in its trial)",
                     },
                     report.state_blake3,
                     report.cpu_model.as_deref().unwrap_or("unknown")
