@@ -214,9 +214,12 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                     each.join(" "),
                     100.0 * p.neighbours_s / total, 100.0 * p.contacts_s / total, 100.0 * p.bonds_s / total, 100.0 * p.walls_s / total, 100.0 * p.thermal_s / total, 100.0 * p.integrate_s / total, report.pair_kernel,
                     match report.integrate_prefetch {
-                        Some(true) => "on (timed both ways)",
-                        Some(false) => "off (timed both ways)",
-                        None => "not used (below 40,000 particles, or the run ended in its trial)",
+                        Some(true) => "on (timed both ways)".to_string(),
+                        Some(false) => "off (timed both ways)".to_string(),
+                        None => format!(
+                            "not used (below {} particles, or the run ended in its trial)",
+                            frostrock_dem::solver::PREFETCH_MIN_PARTICLES
+                        ),
                     },
                     report.state_blake3,
                     report.cpu_model.as_deref().unwrap_or("unknown")

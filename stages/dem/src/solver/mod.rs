@@ -29,6 +29,7 @@ pub mod pairs;
 pub mod par;
 mod prefetch;
 mod prefetch_choice;
+pub use prefetch::PREFETCH_MIN_PARTICLES;
 pub mod stability;
 pub mod thermal;
 pub mod walls;
@@ -576,12 +577,11 @@ impl Solver {
     }
 
     /// Whether the integrate pass prefetches, as chosen by timing it on this
-    /// machine (`prefetch_choice`): None below the prefetch threshold
-    /// or while the trial runs. The state is the same either way.
+    /// machine (`prefetch_choice`): None below [`PREFETCH_MIN_PARTICLES`]
+    /// (no pass is timed there) or while the trial runs. The state is the
+    /// same either way.
     pub fn integrate_prefetch(&self) -> Option<bool> {
-        (self.particles.len() >= prefetch::PREFETCH_MIN_PARTICLES)
-            .then(|| self.integrate_prefetch.chosen())
-            .flatten()
+        self.integrate_prefetch.chosen()
     }
 
     /// Cumulative energy put in and dissipated since the solver was built
