@@ -10,7 +10,7 @@ use std::sync::{Arc, OnceLock};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use crate::stage::{downcast, StageError};
+use crate::stage_error::StageError;
 
 /// A node output.
 #[derive(Clone)]
@@ -63,7 +63,7 @@ impl Artifact {
         &self,
     ) -> Result<Arc<T>, StageError> {
         if let Some(v) = self.value.get() {
-            if let Some(t) = downcast::<T>(v) {
+            if let Ok(t) = v.clone().downcast::<T>() {
                 return Ok(t);
             }
         }

@@ -60,9 +60,67 @@ pub struct Cache {
     dir: PathBuf,
 }
 
+/// One input of a node as its cache key sees it.
+pub enum KeyInput<'a> {
+    /// A single input: its name and the output hash of the node it reads.
+    One(&'a str, String),
+    /// A fan-in: its name and, per collected node in order, its label and
+    /// output hash.
+    Many(&'a str, Vec<(&'a str, String)>),
+}
+
+impl KeyInput<'_> {
+    fn name(&self) -> &str {
+        match self {
+            KeyInput::One(n, _) | KeyInput::Many(n, _) => n,
+        }
+    }
+}
+
+/// The cache key of a node: its stage kind and version, canonical params,
+/// the seed (for kinds that use it), its inputs' output hashes (in name
+/// order) and the bytes of the files it reads. The one place a key is made:
+/// a plain node ([`crate::exec::key_of`]) and a cached sub-computation
+/// ([`crate::memo`]) with the same parts get the same key.
+pub fn node_key(
+    kind: &str,
+    version: &str,
+    params: &serde_json::Value,
+    seed: Option<u64>,
+    mut inputs: Vec<KeyInput<'_>>,
+    files: &[(&str, &[u8])],
+) -> String {
+    let mut k = KeyBuilder::new(kind, version);
+    k.field("params", params.to_string().as_bytes());
+    if let Some(seed) = seed {
+        k.field("seed", &seed.to_le_bytes());
+    }
+    inputs.sort_by(|a, b| a.name().cmp(b.name()));
+    for input in &inputs {
+        match input {
+            KeyInput::One(name, hash) => {
+                k.field(&format!("input:{name}"), hash.as_bytes());
+            }
+            KeyInput::Many(name, list) => {
+                k.field(
+                    &format!("fan-in:{name}"),
+                    &(list.len() as u64).to_le_bytes(),
+                );
+                for (label, hash) in list {
+                    k.field(label, hash.as_bytes());
+                }
+            }
+        }
+    }
+    for (path, bytes) in files {
+        k.field(&format!("file:{path}"), blake3::hash(bytes).as_bytes());
+    }
+    k.finish()
+}
+
 /// Builds a cache key from its parts, each length-prefixed so that no two
 /// different part lists give the same byte stream.
-pub struct KeyBuilder(blake3::Hasher);
+struct KeyBuilder(blake3::Hasher);
 
 impl KeyBuilder {
     /// Start a key for a stage kind and version.

@@ -185,10 +185,12 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
                 force,
                 no_cache,
                 progress,
-                unit,
-                manifest,
             };
-            let s = run::run(&pipeline, &registry, &opts)?;
+            let s = if unit.is_some() || manifest.is_some() {
+                crate::slurm::run_task(&pipeline, &registry, &opts, unit, manifest.as_deref())?
+            } else {
+                run::run(&pipeline, &registry, &opts)?
+            };
             for w in &s.warnings {
                 eprintln!("warning: {w}");
             }

@@ -12,7 +12,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::artifact::Artifact;
-use crate::cache::{Cache, KeyBuilder, Lookup};
+use crate::cache::{node_key, Cache, KeyInput, Lookup};
 use crate::pipeline::{Instance, Plan, Wire};
 use crate::stage::{Ctx, InputValue, Inputs, NodeSink, StageError};
 
@@ -94,42 +94,38 @@ pub trait RunObserver: Sync {
 
 impl RunObserver for () {}
 
-/// The cache key of an instance, given its inputs' output hashes.
+/// The cache key of an instance, given its inputs' output hashes (None
+/// while one of them is unknown).
 pub fn key_of(
     plan: &Plan,
     inst: &Instance,
     hash_of: &dyn Fn(usize) -> Option<String>,
 ) -> Option<String> {
-    let mut k = KeyBuilder::new(inst.stage.kind(), inst.stage.version());
-    k.field("params", inst.checked.canonical.to_string().as_bytes());
-    if inst.stage.uses_seed() {
-        k.field("seed", &plan.decl.seed.to_le_bytes());
+    let mut inputs = Vec::with_capacity(inst.inputs.len());
+    for (name, wire) in &inst.inputs {
+        inputs.push(match wire {
+            Wire::One(j) => KeyInput::One(name, hash_of(*j)?),
+            Wire::Many(list) => KeyInput::Many(
+                name,
+                list.iter()
+                    .map(|(label, j)| Some((label.as_str(), hash_of(*j)?)))
+                    .collect::<Option<Vec<_>>>()?,
+            ),
+        });
     }
-    let mut inputs: Vec<&(String, Wire)> = inst.inputs.iter().collect();
-    inputs.sort_by(|a, b| a.0.cmp(&b.0));
-    for (name, wire) in inputs {
-        match wire {
-            Wire::One(j) => {
-                k.field(&format!("input:{name}"), hash_of(*j)?.as_bytes());
-            }
-            Wire::Many(list) => {
-                k.field(
-                    &format!("fan-in:{name}"),
-                    &(list.len() as u64).to_le_bytes(),
-                );
-                for (label, j) in list {
-                    k.field(label, hash_of(*j)?.as_bytes());
-                }
-            }
-        }
-    }
-    for f in &inst.files {
-        k.field(
-            &format!("file:{}", f.path),
-            blake3::hash(&f.bytes).as_bytes(),
-        );
-    }
-    Some(k.finish())
+    let files: Vec<(&str, &[u8])> = inst
+        .files
+        .iter()
+        .map(|f| (f.path.as_str(), &f.bytes[..]))
+        .collect();
+    Some(node_key(
+        inst.stage.kind(),
+        inst.stage.version(),
+        &inst.checked.canonical,
+        inst.stage.uses_seed().then_some(plan.decl.seed),
+        inputs,
+        &files,
+    ))
 }
 
 /// Run a plan.

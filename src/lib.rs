@@ -24,5 +24,6 @@ pub mod report_build;
 pub mod run;
 pub mod slurm;
 pub mod stage;
+pub mod stage_error;
 pub mod stages;
 pub mod stages_doc;

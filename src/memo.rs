@@ -5,8 +5,8 @@
 //! `dem.ucs` node with the same params shares the entry.
 
 use crate::artifact::Artifact;
-use crate::cache::{Cache, KeyBuilder, Lookup};
-use crate::stage::StageError;
+use crate::cache::{node_key, Cache, KeyInput, Lookup};
+use crate::stage_error::StageError;
 
 /// Access to the run's cache for sub-computations.
 pub trait Memo: Sync {
@@ -21,23 +21,6 @@ pub trait Memo: Sync {
         inputs: &[(&str, &str)],
         compute: &mut dyn FnMut() -> Result<Artifact, StageError>,
     ) -> Result<(Artifact, bool), StageError>;
-}
-
-/// The key a plain node would get (same fields as `exec::key_of`, inputs in name order).
-pub fn node_key(
-    kind: &str,
-    version: &str,
-    params: &serde_json::Value,
-    inputs: &[(&str, &str)],
-) -> String {
-    let mut k = KeyBuilder::new(kind, version);
-    k.field("params", params.to_string().as_bytes());
-    let mut inputs = inputs.to_vec();
-    inputs.sort();
-    for (name, hash) in inputs {
-        k.field(&format!("input:{name}"), hash.as_bytes());
-    }
-    k.finish()
 }
 
 /// A memo over the run's cache (or none, with `--no-cache` and replay).
@@ -58,7 +41,12 @@ impl Memo for CacheMemo<'_> {
         inputs: &[(&str, &str)],
         compute: &mut dyn FnMut() -> Result<Artifact, StageError>,
     ) -> Result<(Artifact, bool), StageError> {
-        let key = node_key(kind, version, params, inputs);
+        let inputs = inputs
+            .iter()
+            .map(|(name, hash)| KeyInput::One(name, hash.to_string()))
+            .collect();
+        // The key a plain node of this kind, params and inputs would get.
+        let key = node_key(kind, version, params, None, inputs, &[]);
         if self.enabled {
             if let Lookup::Hit(a) = self.cache.get(&key, type_name) {
                 return Ok((a, true));

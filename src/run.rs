@@ -1,6 +1,7 @@
 //! The `run` and `plan` commands: load and check a pipeline, execute it
 //! against the cache, log every node into `run.mcap` and write the report.
 
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use crate::cache::Cache;
@@ -28,11 +29,6 @@ pub struct RunOptions {
     pub no_cache: bool,
     /// Draw progress on stderr.
     pub progress: bool,
-    /// Run only this unit of a cluster submission (and what it needs).
-    pub unit: Option<usize>,
-    /// The submission's manifest: checked against the plan; without
-    /// `unit`, the run is the final job and indexes the task logs.
-    pub manifest: Option<PathBuf>,
 }
 
 /// What a finished run left behind.
@@ -87,6 +83,17 @@ pub fn cache_dir(pipeline: &Path, opt: Option<&Path>) -> PathBuf {
 /// Run a pipeline file.
 pub fn run(path: &Path, registry: &Registry, opts: &RunOptions) -> Result<RunSummary, AppError> {
     let plan = load_plan(path, registry)?;
+    run_plan(path, plan, None, opts)
+}
+
+/// Run a checked plan of the pipeline file `path`: all of it, or only the
+/// instances of `selection` (a cluster task's unit and what it needs).
+pub fn run_plan(
+    path: &Path,
+    plan: Plan,
+    selection: Option<&BTreeSet<usize>>,
+    opts: &RunOptions,
+) -> Result<RunSummary, AppError> {
     for f in &opts.force {
         if !plan.instances.iter().any(|i| i.id == *f || i.node == *f) {
             return Err(AppError::BadInput(format!(
@@ -95,8 +102,7 @@ pub fn run(path: &Path, registry: &Registry, opts: &RunOptions) -> Result<RunSum
             )));
         }
     }
-    let selection = crate::slurm::selection(&plan, opts.unit, opts.manifest.as_deref())?;
-    let chosen = |i: usize| selection.as_ref().is_none_or(|s| s.contains(&i));
+    let chosen = |i: usize| selection.is_none_or(|s| s.contains(&i));
     let started = clock::now_unix_ms();
     let run_id = clock::run_id(started);
     let run_dir = opts
@@ -137,7 +143,7 @@ pub fn run(path: &Path, registry: &Registry, opts: &RunOptions) -> Result<RunSum
     // Output files of nodes (DEM VTK series) go to <run dir>/vtk/<node>/.
     let obs =
         LogObserver::new(&plan, Some(writer), opts.progress).with_files_dir(run_dir.join("vtk"));
-    let results = exec::execute_only(&plan, &cache, &exec_opts, selection.as_ref(), &obs);
+    let results = exec::execute_only(&plan, &cache, &exec_opts, selection, &obs);
     let results: Vec<NodeResult> = results
         .into_iter()
         .filter(|r| r.status != Status::NotSelected)
@@ -157,19 +163,14 @@ pub fn run(path: &Path, registry: &Registry, opts: &RunOptions) -> Result<RunSum
                 run_dir.display()
             ))
         })?;
-    let mut summary = RunSummary {
+    Ok(RunSummary {
         plan,
         run_id,
         log,
         report,
         results,
         warnings,
-    };
-    if let (Some(m), None) = (&opts.manifest, opts.unit) {
-        let more = crate::slurm::index::write(m, &summary)?;
-        summary.warnings.extend(more);
-    }
-    Ok(summary)
+    })
 }
 
 /// The error a run ends with, if any node failed: the first failure in plan order.

@@ -6,7 +6,6 @@
 //! `src/stages/*.rs`, one small adapter per kind, and [`Adapter`] lifts it
 //! to the object-safe [`Stage`] the registry holds.
 
-use std::any::Any;
 use std::marker::PhantomData;
 use std::sync::Arc;
 
@@ -16,6 +15,7 @@ use serde::Serialize;
 
 use crate::artifact::Artifact;
 use crate::report::Section;
+pub use crate::stage_error::StageError;
 
 /// One named input of a stage kind.
 #[derive(Debug, Clone, Copy)]
@@ -59,23 +59,6 @@ pub struct FileParam {
     pub key: &'static str,
     /// The path as written.
     pub path: String,
-}
-
-/// Why a stage failed.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StageError {
-    /// The input was bad (a malformed file, an impossible value): exit code 2.
-    BadInput(String),
-    /// The computation failed (instability, non-convergence): exit code 1.
-    Failed(String),
-}
-
-impl std::fmt::Display for StageError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            StageError::BadInput(m) | StageError::Failed(m) => f.write_str(m),
-        }
-    }
 }
 
 /// A file the runner read for a node.
@@ -403,9 +386,4 @@ fn clean_serde_message(m: &str) -> String {
         Some(i) => m[..i].to_string(),
         None => m.to_string(),
     }
-}
-
-/// Downcast helper used by [`Artifact::decode`].
-pub(crate) fn downcast<T: Send + Sync + 'static>(v: &Arc<dyn Any + Send + Sync>) -> Option<Arc<T>> {
-    v.clone().downcast::<T>().ok()
 }

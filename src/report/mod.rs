@@ -31,6 +31,7 @@ pub mod plot;
 pub mod svg;
 mod svg_bars;
 mod svg_plot;
+mod svg_style;
 
 #[cfg(test)]
 mod tests;
@@ -38,4 +39,5 @@ mod tests;
 pub use format::{fmt_num, fmt_si, fmt_si_sig};
 pub use markdown::{sanitize_stem, write_report, Block, Report, Section, Table, REPORT_FILE};
 pub use plot::{BarChart, Figure, Line, LineStyle, Plot};
-pub use svg::{render_svg, HEIGHT, WIDTH};
+pub use svg::render_svg;
+pub use svg_style::{HEIGHT, WIDTH};

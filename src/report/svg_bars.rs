@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::axis::{linear_axis, Axis};
 use super::format::fmt_num;
 use super::plot::BarChart;
-use super::svg::{
+use super::svg_style::{
     canvas, count_of, draw_header, draw_note, drawing_failed, font, px, text_width_px, truncate,
     AxisCoord, Unplottable, GRID, HEIGHT, INK, LABEL_PT, NOTE_PT, PALETTE, SCALE, TICK_PT, WIDTH,
 };

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use super::axis::{linear_axis, log_axis, Axis};
 use super::decimate::decimate_m4;
 use super::plot::{LineStyle, Plot};
-use super::svg::{
+use super::svg_style::{
     canvas, count_of, draw_header, draw_note, drawing_failed, font, legend_corner, px,
     text_width_px, AxisCoord, Unplottable, GRID, GRID_MINOR, INK, LABEL_PT, PALETTE, SCALE,
     TICK_PT,

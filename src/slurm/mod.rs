@@ -26,6 +26,8 @@ use crate::cache::Cache;
 use crate::error::AppError;
 use crate::exec;
 use crate::pipeline::Plan;
+use crate::run::{RunOptions, RunSummary};
+use crate::stages::Registry;
 
 pub mod index;
 pub mod manifest;
@@ -41,6 +43,27 @@ mod tests_submit;
 pub mod units;
 
 pub use manifest::Manifest;
+
+/// `frostrock run PIPELINE --unit K [--manifest M]` (a job-array task) and
+/// `frostrock run PIPELINE --manifest M` (the final job): the plan's
+/// [`selection`] run by [`crate::run::run_plan`]; the final job then writes
+/// the [`index`] of the task logs.
+pub fn run_task(
+    path: &Path,
+    registry: &Registry,
+    opts: &RunOptions,
+    unit: Option<usize>,
+    manifest: Option<&Path>,
+) -> Result<RunSummary, AppError> {
+    let plan = crate::run::load_plan(path, registry)?;
+    let selection = selection(&plan, unit, manifest)?;
+    let mut summary = crate::run::run_plan(path, plan, selection.as_ref(), opts)?;
+    if let (Some(m), None) = (manifest, unit) {
+        let more = index::write(m, &summary)?;
+        summary.warnings.extend(more);
+    }
+    Ok(summary)
+}
 
 /// The instances `frostrock run --unit K [--manifest M]` runs: unit K of
 /// the manifest (checked against the plan's hash), or of the plan's own

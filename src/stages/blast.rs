@@ -26,16 +26,10 @@ pub(crate) fn label_value<'a>(label: &'a str, key: &str) -> Option<&'a str> {
         .map(|(_, v)| v.trim())
 }
 
-/// ∫σ dε (trapezoid) of the three-wave curve from its start to the peak
-/// stress, J/m³ (None for an empty curve).
+/// ∫σ dε of the three-wave curve to its peak stress, J/m³
+/// ([`frostrock_energy::energy_to_peak`]).
 pub fn energy_to_peak(t: &ProcessedTest) -> Option<f64> {
-    let (e, s) = (&t.curves.strain_3wave, &t.curves.stress_3wave_pa);
-    let n = e.len().min(s.len());
-    let peak = (0..n).max_by(|&a, &b| s[a].total_cmp(&s[b]))?;
-    let w: f64 = (1..=peak)
-        .map(|i| 0.5 * (s[i] + s[i - 1]) * (e[i] - e[i - 1]))
-        .sum();
-    w.is_finite().then_some(w)
+    energy::energy_to_peak(&t.curves.strain_3wave, &t.curves.stress_3wave_pa)
 }
 
 /// The states from the three fan-ins, matched by label.

@@ -3,16 +3,14 @@
 
 use std::sync::Arc;
 
+use frostrock_coupling as coupling;
 use frostrock_shpb::signal::{self, ImportParams};
 use frostrock_shpb::sim::{self, ImpactReport};
 use frostrock_shpb::BarRecord;
 
 use super::notes_block;
 
-mod dem_in_bar;
 mod dem_report;
-#[cfg(test)]
-mod dem_tests;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
 use crate::stage::{series, Ctx, FileParam, InputSpec, Inputs, Series, StageError, TypedStage};
 
@@ -377,28 +375,8 @@ impl TypedStage for Impact {
     fn run(p: &sim::ImpactParams, inputs: &Inputs, ctx: &Ctx) -> Result<ImpactReport, StageError> {
         let mut p = p.clone();
         if let Some(u) = inputs.optional::<frostrock_dem::UcsResult>("static_test")? {
-            let e = u
-                .youngs_modulus_window_pa
-                .or(u.youngs_modulus_50_pa)
-                .ok_or_else(|| {
-                    StageError::BadInput(
-                        "static_test: the static test has no modulus (see its notes)".into(),
-                    )
-                })?;
-            p.specimen.modulus_gpa = e * 1e-9;
-            p.specimen.strength_mpa = u.peak_stress_pa * 1e-6;
-            p.specimen.strain_at_peak = u.strain_at_peak;
-            p.validate().map_err(|e| {
-                StageError::BadInput(format!(
-                    "the specimen taken from static_test: {}: {}",
-                    e.field, e.message
-                ))
-            })?;
+            coupling::specimen_from_static_test(&mut p, &u).map_err(coupling_error)?;
         }
-        let map = |e: sim::ImpactError| match e {
-            sim::ImpactError::Param(_) => StageError::BadInput(e.to_string()),
-            other => StageError::Failed(other.to_string()),
-        };
         let dem_connected = inputs.type_of("dem_specimen").is_some();
         if p.specimen_model != sim::SpecimenModel::Dem {
             if dem_connected || inputs.type_of("dem_material").is_some() {
@@ -407,12 +385,9 @@ impl TypedStage for Impact {
                     p.specimen_model.name()
                 )));
             }
-            return sim::impact(&p).map_err(map);
+            return sim::impact(&p).map_err(impact_error);
         }
-        dem_impact(p, inputs, ctx.sink).map_err(|e| match e {
-            DemRunError::Stage(e) => e,
-            DemRunError::Impact(e) => map(e),
-        })
+        dem_impact(&p, inputs, ctx.sink)
     }
     fn series(r: &ImpactReport) -> Vec<Series> {
         let mut v = vec![gauge_series(&r.record)];
@@ -485,84 +460,48 @@ impl TypedStage for Impact {
     }
 }
 
-enum DemRunError {
-    Stage(StageError),
-    Impact(sim::ImpactError),
+/// A coupling error as the runner reports it: bad input (exit code 2) or
+/// the bar simulation's failure.
+fn coupling_error(e: coupling::CouplingError) -> StageError {
+    match e {
+        coupling::CouplingError::BadInput(m) => StageError::BadInput(m),
+        coupling::CouplingError::Impact(e) => impact_error(e),
+    }
+}
+
+fn impact_error(e: sim::ImpactError) -> StageError {
+    match e {
+        sim::ImpactError::Param(_) => StageError::BadInput(e.to_string()),
+        other => StageError::Failed(other.to_string()),
+    }
 }
 
 /// `shpb.impact` with the DEM specimen of the `dem_specimen` input (and the
-/// material of `dem_material` when connected) coupled to the bars.
-/// The DEM solver's phase times go to `sink` (the run log), never into the report.
+/// material of `dem_material` when connected) coupled to the bars
+/// ([`coupling::dem_impact`]). The DEM solver's phase times go to `sink`
+/// (the run log), never into the report.
 fn dem_impact(
-    mut p: sim::ImpactParams,
+    p: &sim::ImpactParams,
     inputs: &Inputs,
     sink: &dyn crate::stage::NodeSink,
-) -> Result<ImpactReport, DemRunError> {
-    use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
-    let bad = |m: String| DemRunError::Stage(StageError::BadInput(m));
-    if inputs.type_of("dem_specimen").is_none() {
-        return Err(bad(
-            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
-        ));
-    }
+) -> Result<ImpactReport, StageError> {
     let spec = match inputs.type_of("dem_specimen") {
+        None => return Err(StageError::BadInput(
+            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
+        )),
         Some("FrozenSpecimen") => Arc::new(
             inputs
-                .one::<frostrock_dem::FrozenSpecimen>("dem_specimen")
-                .map_err(DemRunError::Stage)?
+                .one::<frostrock_dem::FrozenSpecimen>("dem_specimen")?
                 .specimen
                 .clone(),
         ),
-        _ => inputs
-            .one::<frostrock_dem::Specimen>("dem_specimen")
-            .map_err(DemRunError::Stage)?,
+        Some(_) => inputs.one::<frostrock_dem::Specimen>("dem_specimen")?,
     };
-    let material = match inputs
-        .optional::<frostrock_dem::CalibrationResult>("dem_material")
-        .map_err(DemRunError::Stage)?
-    {
+    let material = match inputs.optional::<frostrock_dem::CalibrationResult>("dem_material")? {
         Some(c) => c.material.clone(),
         None => spec.material.clone(),
     };
-    material
-        .validate("dem_material")
-        .map_err(|e| bad(format!("dem material: {e}")))?;
-    let g = bar_geometry(&spec)
-        .ok_or_else(|| bad("dem_specimen: the specimen has no particles".into()))?;
-    p.specimen.length_mm = g.length_m * 1e3;
-    p.specimen.diameter_mm = g.diameter_m * 1e3;
-    p.specimen.density_kg_m3 = g.bulk_density_kg_m3;
-    p.validate().map_err(|e| {
-        bad(format!(
-            "the specimen taken from dem_specimen: {}: {}",
-            e.field, e.message
-        ))
-    })?;
-    let d = p.dem.clone().unwrap_or_default();
-    let bp = BarCouplingParams {
-        damping: d.damping,
-        time_step_safety: d.time_step_safety,
-        max_substeps: d.max_substeps,
-        relax_ratio: d.relax_ratio,
-        relax_steps: d.relax_steps,
-    };
-    bp.validate("dem").map_err(|e| bad(e.to_string()))?;
-    let times = Arc::new(std::sync::Mutex::new(
-        frostrock_dem::solver::PhaseTimes::default(),
-    ));
-    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
-        BarCoupledSpecimen::new(&spec, &material, c.z1, c.z2, c.dt_s, &bp)
-            .map(|s| {
-                Box::new(dem_in_bar::DemInBar::new(s, times.clone())) as Box<dyn sim::Specimen>
-            })
-            .map_err(|e| e.to_string())
-    };
-    let mut r = sim::impact_with(&p, &mut make).map_err(DemRunError::Impact)?;
-    let t = *times.lock().unwrap_or_else(|e| e.into_inner());
-    sink.phase_times("dem.impact", &super::dem::observer::phase_list(&t));
-    r.notes.push(format!(
-        "the specimen table's length, diameter and density were replaced by the DEM specimen's ({:.2} mm, Φ{:.2} mm, {:.0} kg/m³); its modulus {} GPa only sets the record length",
-        p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa
-    ));
+    let (r, times) = coupling::dem_impact(p, &spec, &material).map_err(coupling_error)?;
+    sink.phase_times("dem.impact", &super::dem::observer::phase_list(&times));
     Ok(r)
 }

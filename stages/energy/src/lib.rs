@@ -13,6 +13,7 @@ mod balance;
 pub mod error;
 pub mod integral;
 pub mod params;
+mod to_peak;
 mod trend;
 
 pub use advise::{advise, AdviseParams, BlastAdvice, DemandModel, StateAdvice, StateInput};
@@ -20,4 +21,5 @@ pub use balance::{balance, EnergyBalance};
 pub use error::{EnergyError, ParamError};
 pub use integral::{cumulative_energy_j, wave_energy_j, IntegrationRule};
 pub use params::{BalanceParams, BalanceWindow, TrendParams};
+pub use to_peak::energy_to_peak;
 pub use trend::{trend, EnergyTrend, LineFit, TrendPoint};

@@ -8,7 +8,7 @@ use frostrock_dem::{pack, ucs, MaterialParams, PackParams, PairKind, Specimen, U
 use frostrock_energy::{wave_energy_j, IntegrationRule};
 use frostrock_shpb::sim::{self, ImpactParams, ImpactReport, SpecimenModel};
 
-use super::dem_in_bar::DemInBar;
+use frostrock_coupling::DemInBar;
 
 fn specimen() -> Specimen {
     let p = PackParams {

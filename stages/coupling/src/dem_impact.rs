@@ -1,0 +1,74 @@
+//! `shpb.impact` with a DEM specimen between the bar faces: the bar's
+//! specimen geometry taken from the DEM cylinder, the DEM coupled to the
+//! bars through their characteristic impedances ([`crate::DemInBar`]).
+
+use std::sync::{Arc, Mutex};
+
+use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
+use frostrock_dem::solver::PhaseTimes;
+use frostrock_dem::{MaterialParams, Specimen};
+use frostrock_shpb::sim::{self, ImpactError, ImpactParams, ImpactReport};
+
+use crate::DemInBar;
+
+/// Why a coupled run could not be made or did not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum CouplingError {
+    /// A bad specimen, material or param: the user's to mend.
+    #[error("{0}")]
+    BadInput(String),
+    /// The bar simulation's own error (a DEM failure arrives through it).
+    #[error(transparent)]
+    Impact(#[from] ImpactError),
+}
+
+/// The impact of `p` with `spec` (bonds and contacts of `material`) between
+/// the bar faces. The specimen table's length, diameter and density are
+/// replaced by the DEM cylinder's (its modulus only sets the record length),
+/// and the `dem` table's knobs are the coupling's. Returns the report and
+/// the DEM solver's wall-clock phase times (for the run log, not the
+/// artifact).
+pub fn dem_impact(
+    p: &ImpactParams,
+    spec: &Specimen,
+    material: &MaterialParams,
+) -> Result<(ImpactReport, PhaseTimes), CouplingError> {
+    let bad = CouplingError::BadInput;
+    material
+        .validate("dem_material")
+        .map_err(|e| bad(format!("dem material: {e}")))?;
+    let g = bar_geometry(spec)
+        .ok_or_else(|| bad("dem_specimen: the specimen has no particles".into()))?;
+    let mut p = p.clone();
+    p.specimen.length_mm = g.length_m * 1e3;
+    p.specimen.diameter_mm = g.diameter_m * 1e3;
+    p.specimen.density_kg_m3 = g.bulk_density_kg_m3;
+    p.validate().map_err(|e| {
+        bad(format!(
+            "the specimen taken from dem_specimen: {}: {}",
+            e.field, e.message
+        ))
+    })?;
+    let d = p.dem.clone().unwrap_or_default();
+    let bp = BarCouplingParams {
+        damping: d.damping,
+        time_step_safety: d.time_step_safety,
+        max_substeps: d.max_substeps,
+        relax_ratio: d.relax_ratio,
+        relax_steps: d.relax_steps,
+    };
+    bp.validate("dem").map_err(|e| bad(e.to_string()))?;
+    let times = Arc::new(Mutex::new(PhaseTimes::default()));
+    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
+        BarCoupledSpecimen::new(spec, material, c.z1, c.z2, c.dt_s, &bp)
+            .map(|s| Box::new(DemInBar::new(s, times.clone())) as Box<dyn sim::Specimen>)
+            .map_err(|e| e.to_string())
+    };
+    let mut r = sim::impact_with(&p, &mut make)?;
+    let t = *times.lock().unwrap_or_else(|e| e.into_inner());
+    r.notes.push(format!(
+        "the specimen table's length, diameter and density were replaced by the DEM specimen's ({:.2} mm, Φ{:.2} mm, {:.0} kg/m³); its modulus {} GPa only sets the record length",
+        p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa
+    ));
+    Ok((r, t))
+}
