@@ -122,6 +122,33 @@ fn looks_numeric(cell: &str) -> bool {
 }
 
 impl Table {
+    /// A table built row by row from (heading, cell) pairs, each heading
+    /// beside the cell it names, so that the two cannot drift apart. The
+    /// headings are the first row's; every row must name the same headings
+    /// in the same order (checked in debug builds and the unit tests: a
+    /// mismatch is a bug of the report code, not of any input). No rows: an empty table, not written.
+    pub fn keyed<H, R>(rows: impl IntoIterator<Item = R>) -> Table
+    where
+        H: Into<String>,
+        R: IntoIterator<Item = (H, String)>,
+    {
+        let mut headers: Vec<String> = Vec::new();
+        let mut cells = Vec::new();
+        for (k, row) in rows.into_iter().enumerate() {
+            let (names, row): (Vec<String>, Vec<String>) =
+                row.into_iter().map(|(h, c)| (h.into(), c)).unzip();
+            if k == 0 {
+                headers = names;
+            } else if cfg!(any(test, debug_assertions)) {
+                assert_eq!(names, headers, "row {k} names other columns");
+            }
+            cells.push(row);
+        }
+        Table {
+            headers,
+            rows: cells,
+        }
+    }
     /// The table as GitHub-flavoured Markdown (empty for no columns).
     pub fn to_markdown(&self) -> String {
         let width = self

@@ -339,6 +339,27 @@ fn table_escapes_pipes_and_pads_rows() {
     assert_eq!(Table::default().to_markdown(), "");
 }
 
+#[test]
+fn a_keyed_table_takes_its_headings_from_its_cells() {
+    let rows = [("a", 1.5), ("b", 20.0)];
+    let t = Table::keyed(rows.iter().map(|(n, v)| {
+        [
+            ("test", format!("`{n}`")),
+            ("peak (MPa)", format!("{v:.1}")),
+        ]
+    }));
+    assert_eq!(t.headers, ["test", "peak (MPa)"]);
+    assert_eq!(t.rows, [["`a`", "1.5"], ["`b`", "20.0"]]);
+    let none: [[(&str, String); 1]; 0] = [];
+    assert_eq!(Table::keyed(none).to_markdown(), "");
+}
+
+#[test]
+#[should_panic(expected = "row 1 names other columns")]
+fn a_keyed_row_that_names_other_columns_is_a_bug() {
+    let _ = Table::keyed([vec![("a", String::new())], vec![("b", String::new())]]);
+}
+
 /// A fresh, empty folder under the system temp dir.
 fn scratch_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("frostrock-report-{}-{name}", std::process::id()));

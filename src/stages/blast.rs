@@ -118,31 +118,46 @@ impl TypedStage for Advise {
         let mut blocks = Vec::new();
         let pct = |f: f64| format!("{:+.1} %", 100.0 * (f - 1.0));
         for (id, a) in outputs {
-            let rows = a
+            let rows: Vec<_> = a
                 .states
                 .iter()
                 .map(|s| {
                     let st = &s.state;
-                    vec![
-                        st.label.clone(),
-                        format!("{:.1}", st.dynamic_strength_pa * 1e-6),
-                        st.dynamic_modulus_pa
-                            .map(|e| format!("{:.2}", e * 1e-9))
-                            .unwrap_or_else(|| "–".into()),
-                        format!("{:.0}", st.strain_rate_per_s),
-                        st.energy_to_peak_j_m3
-                            .map(|e| format!("{:.3}", e * 1e-6))
-                            .unwrap_or_else(|| "–".into()),
-                        format!("{:.3}", st.absorbed_fraction),
-                        format!("{:.3}", s.demand_ratio),
-                        s.coupling_ratio
-                            .map(|c| format!("{c:.3}"))
-                            .unwrap_or_else(|| "–".into()),
-                        s.charge_factor
-                            .map(|f| format!("×{f:.3} ({})", pct(f)))
-                            .unwrap_or_else(|| "–".into()),
-                        format!("×{:.3}–{:.3}", s.rule_factor[0], s.rule_factor[1]),
-                        s.comment.clone(),
+                    [
+                        ("state", st.label.clone()),
+                        ("σ_d (MPa)", format!("{:.1}", st.dynamic_strength_pa * 1e-6)),
+                        (
+                            "E_d (GPa)",
+                            st.dynamic_modulus_pa
+                                .map(|e| format!("{:.2}", e * 1e-9))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        ("ε̇ (1/s)", format!("{:.0}", st.strain_rate_per_s)),
+                        (
+                            "∫σdε to peak (MJ/m³)",
+                            st.energy_to_peak_j_m3
+                                .map(|e| format!("{:.3}", e * 1e-6))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        ("η", format!("{:.3}", st.absorbed_fraction)),
+                        ("D/D_ref", format!("{:.3}", s.demand_ratio)),
+                        (
+                            "η_ref/η",
+                            s.coupling_ratio
+                                .map(|c| format!("{c:.3}"))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        (
+                            "charge Q/Q_ref",
+                            s.charge_factor
+                                .map(|f| format!("×{f:.3} ({})", pct(f)))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        (
+                            "rule of thumb",
+                            format!("×{:.3}–{:.3}", s.rule_factor[0], s.rule_factor[1]),
+                        ),
+                        ("where they part", s.comment.clone()),
                     ]
                 })
                 .collect();
@@ -156,24 +171,7 @@ impl TypedStage for Advise {
                     " with one common modulus"
                 }
             )));
-            blocks.push(Block::Table(Table {
-                headers: [
-                    "state",
-                    "σ_d (MPa)",
-                    "E_d (GPa)",
-                    "ε̇ (1/s)",
-                    "∫σdε to peak (MJ/m³)",
-                    "η",
-                    "D/D_ref",
-                    "η_ref/η",
-                    "charge Q/Q_ref",
-                    "rule of thumb",
-                    "where they part",
-                ]
-                .map(String::from)
-                .to_vec(),
-                rows,
-            }));
+            blocks.push(Block::Table(Table::keyed(rows)));
             let cats: Vec<String> = a.states.iter().map(|s| s.state.label.clone()).collect();
             let pick = |f: &dyn Fn(&energy::StateAdvice) -> f64| {
                 a.states.iter().map(f).collect::<Vec<f64>>()

@@ -114,42 +114,36 @@ impl TypedStage for Pack {
         dem::pack(&pp, ctx.seed, &mut obs).map_err(err)
     }
     fn report(outputs: &[(String, Arc<Specimen>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, s)| {
                 let r = &s.report;
-                vec![
-                    format!("`{id}`"),
-                    r.rock_count.to_string(),
-                    r.water_count.to_string(),
-                    format!(
-                        "{} / {} / {}",
-                        r.bond_counts[0], r.bond_counts[1], r.bond_counts[2]
+                [
+                    ("specimen", format!("`{id}`")),
+                    ("rock particles", r.rock_count.to_string()),
+                    ("water particles", r.water_count.to_string()),
+                    (
+                        "bonds rock-rock / rock-water / water-water",
+                        format!(
+                            "{} / {} / {}",
+                            r.bond_counts[0], r.bond_counts[1], r.bond_counts[2]
+                        ),
                     ),
-                    format!("{:.2}", 100.0 * r.porosity),
-                    format!("{:.2}", r.coordination_number),
-                    format!("{:.3}", r.largest_overlap_ratio),
-                    format!("{:.2}", r.isotropic_stress_pa * 1e-6),
-                    format!("{:.3}", r.radius_scale),
+                    ("porosity (%)", format!("{:.2}", 100.0 * r.porosity)),
+                    ("coordination", format!("{:.2}", r.coordination_number)),
+                    (
+                        "largest overlap / R",
+                        format!("{:.3}", r.largest_overlap_ratio),
+                    ),
+                    (
+                        "isotropic stress (MPa)",
+                        format!("{:.2}", r.isotropic_stress_pa * 1e-6),
+                    ),
+                    ("radius scale", format!("{:.3}", r.radius_scale)),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "specimen",
-                "rock particles",
-                "water particles",
-                "bonds rock-rock / rock-water / water-water",
-                "porosity (%)",
-                "coordination",
-                "largest overlap / R",
-                "isotropic stress (MPa)",
-                "radius scale",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, s)| (id, &s.notes))));
         vec![Section {
             heading: "DEM specimens (packed)".into(),
@@ -196,30 +190,19 @@ impl TypedStage for Drain {
         dem::drain(&pp, &spec).map_err(err)
     }
     fn report(outputs: &[(String, Arc<Specimen>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, s)| {
-                vec![
-                    format!("`{id}`"),
-                    format!("{:.3}", s.saturation),
-                    s.report.rock_count.to_string(),
-                    s.report.water_count.to_string(),
-                    s.report.bond_counts[0].to_string(),
+                [
+                    ("specimen", format!("`{id}`")),
+                    ("saturation", format!("{:.3}", s.saturation)),
+                    ("rock particles", s.report.rock_count.to_string()),
+                    ("water particles", s.report.water_count.to_string()),
+                    ("rock-rock bonds", s.report.bond_counts[0].to_string()),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "specimen",
-                "saturation",
-                "rock particles",
-                "water particles",
-                "rock-rock bonds",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, s)| (id, &s.notes))));
         vec![Section {
             heading: "DEM specimens (drained)".into(),
@@ -310,45 +293,51 @@ impl TypedStage for Freeze {
         let mut rows = Vec::new();
         for (id, f) in outputs {
             for s in &f.steps {
-                rows.push(vec![
-                    format!("`{id}`"),
-                    format!("{:.1}", s.temperature_c),
-                    format!("{:.3}", s.ice_fraction),
-                    format!("{:.2}", s.max_contact_force_n),
-                    format!("{:.3}", s.mean_contact_force_n),
-                    s.contact_count.to_string(),
-                    format!("{} / {}", s.bonds_broken_tensile, s.bonds_broken_shear),
-                    s.contact_volume_change
-                        .map(|v| format!("{:.2e}", v))
-                        .unwrap_or_else(|| "–".into()),
-                    format!("{:.2e}", s.specimen_volume_strain),
-                    format!("{} / {}", s.ice_bonds_intact[0], s.ice_bonds_intact[1]),
-                    s.frost_growth_taken
-                        .map(|v| format!("{:.0}", 100.0 * v))
-                        .unwrap_or_else(|| "–".into()),
-                    format!("{:.3}", s.weakening_multiplier),
+                rows.push([
+                    ("specimen", format!("`{id}`")),
+                    ("T (°C)", format!("{:.1}", s.temperature_c)),
+                    ("ice fraction", format!("{:.3}", s.ice_fraction)),
+                    (
+                        "largest contact force (N)",
+                        format!("{:.2}", s.max_contact_force_n),
+                    ),
+                    (
+                        "mean contact force (N)",
+                        format!("{:.3}", s.mean_contact_force_n),
+                    ),
+                    ("contacts", s.contact_count.to_string()),
+                    (
+                        "bonds broken tensile / shear",
+                        format!("{} / {}", s.bonds_broken_tensile, s.bonds_broken_shear),
+                    ),
+                    (
+                        "contact volume change",
+                        s.contact_volume_change
+                            .map(|v| format!("{:.2e}", v))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
+                    (
+                        "specimen volume strain",
+                        format!("{:.2e}", s.specimen_volume_strain),
+                    ),
+                    (
+                        "ice bonds rock-ice / ice-ice",
+                        format!("{} / {}", s.ice_bonds_intact[0], s.ice_bonds_intact[1]),
+                    ),
+                    (
+                        "frost growth taken (%)",
+                        s.frost_growth_taken
+                            .map(|v| format!("{:.0}", 100.0 * v))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
+                    (
+                        "rock-bond weakening multiplier",
+                        format!("{:.3}", s.weakening_multiplier),
+                    ),
                 ]);
             }
         }
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "specimen",
-                "T (°C)",
-                "ice fraction",
-                "largest contact force (N)",
-                "mean contact force (N)",
-                "contacts",
-                "bonds broken tensile / shear",
-                "contact volume change",
-                "specimen volume strain",
-                "ice bonds rock-ice / ice-ice",
-                "frost growth taken (%)",
-                "rock-bond weakening multiplier",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, f)| (id, &f.notes))));
         vec![Section {
             heading: "DEM freezing".into(),
@@ -418,50 +407,47 @@ fn gpa(v: Option<f64>) -> String {
 }
 
 fn ucs_section(heading: &str, outputs: &[(String, Arc<UcsResult>)]) -> Vec<Section> {
-    let rows = outputs
+    let rows: Vec<_> = outputs
         .iter()
         .map(|(id, r)| {
-            vec![
-                format!("`{id}`"),
-                format!("{:.1}", r.peak_stress_pa * 1e-6),
-                format!("{:.4}", r.strain_at_peak),
-                gpa(r.youngs_modulus_window_pa),
-                gpa(r.youngs_modulus_50_pa),
-                r.poisson_ratio
-                    .map(|v| format!("{v:.3}"))
-                    .unwrap_or_else(|| "–".into()),
-                format!("{} / {}", r.tensile_cracks, r.shear_cracks),
-                r.main_crack_angle_deg
-                    .map(|v| format!("{v:.0}"))
-                    .unwrap_or_else(|| "–".into()),
-                format!(
-                    "{:.3}{}",
-                    r.platen_mismatch,
-                    if r.quasi_static {
-                        ""
-                    } else {
-                        " (not quasi-static)"
-                    }
+            [
+                ("test", format!("`{id}`")),
+                ("peak (MPa)", format!("{:.1}", r.peak_stress_pa * 1e-6)),
+                ("strain at peak", format!("{:.4}", r.strain_at_peak)),
+                ("E 0.05-0.15 % (GPa)", gpa(r.youngs_modulus_window_pa)),
+                ("E50 (GPa)", gpa(r.youngs_modulus_50_pa)),
+                (
+                    "ν",
+                    r.poisson_ratio
+                        .map(|v| format!("{v:.3}"))
+                        .unwrap_or_else(|| "–".into()),
+                ),
+                (
+                    "cracks tensile / shear",
+                    format!("{} / {}", r.tensile_cracks, r.shear_cracks),
+                ),
+                (
+                    "main crack to axis (°)",
+                    r.main_crack_angle_deg
+                        .map(|v| format!("{v:.0}"))
+                        .unwrap_or_else(|| "–".into()),
+                ),
+                (
+                    "platen mismatch",
+                    format!(
+                        "{:.3}{}",
+                        r.platen_mismatch,
+                        if r.quasi_static {
+                            ""
+                        } else {
+                            " (not quasi-static)"
+                        }
+                    ),
                 ),
             ]
         })
         .collect();
-    let mut blocks = vec![Block::Table(Table {
-        headers: [
-            "test",
-            "peak (MPa)",
-            "strain at peak",
-            "E 0.05-0.15 % (GPa)",
-            "E50 (GPa)",
-            "ν",
-            "cracks tensile / shear",
-            "main crack to axis (°)",
-            "platen mismatch",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    })];
+    let mut blocks = vec![Block::Table(Table::keyed(rows))];
     let lines: Vec<Line> = outputs
         .iter()
         .map(|(id, r)| {
@@ -579,59 +565,58 @@ impl TypedStage for Calibrate {
         }
     }
     fn report(outputs: &[(String, Arc<CalibrationResult>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, c)| {
                 let dash = || "–".to_string();
-                vec![
-                    format!("`{id}`"),
-                    if c.has_target {
-                        format!("{:.1}", c.peak_stress_pa * 1e-6)
-                    } else {
-                        dash()
-                    },
-                    if c.has_target {
-                        format!("{:+.1}", 100.0 * c.peak_error)
-                    } else {
-                        dash()
-                    },
-                    gpa(c.youngs_modulus_pa),
-                    c.modulus_error
-                        .map(|e| format!("{:+.1}", 100.0 * e))
-                        .unwrap_or_else(|| "–".into()),
-                    format!("{:.3}", c.modulus_scale),
-                    format!("{:.3}", c.strength_scale),
-                    c.water_weakening_factor
-                        .map(|w| format!("{w:.3}"))
-                        .unwrap_or_else(|| "–".into()),
-                    c.trials.len().to_string(),
-                    if !c.has_target {
-                        "no lab target".into()
-                    } else if c.converged {
-                        "yes".into()
-                    } else {
-                        "no".into()
-                    },
+                [
+                    ("calibration", format!("`{id}`")),
+                    (
+                        "peak (MPa)",
+                        if c.has_target {
+                            format!("{:.1}", c.peak_stress_pa * 1e-6)
+                        } else {
+                            dash()
+                        },
+                    ),
+                    (
+                        "peak error (%)",
+                        if c.has_target {
+                            format!("{:+.1}", 100.0 * c.peak_error)
+                        } else {
+                            dash()
+                        },
+                    ),
+                    ("E (GPa)", gpa(c.youngs_modulus_pa)),
+                    (
+                        "E error (%)",
+                        c.modulus_error
+                            .map(|e| format!("{:+.1}", 100.0 * e))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
+                    ("modulus scale", format!("{:.3}", c.modulus_scale)),
+                    ("strength scale", format!("{:.3}", c.strength_scale)),
+                    (
+                        "water weakening w",
+                        c.water_weakening_factor
+                            .map(|w| format!("{w:.3}"))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
+                    ("trials", c.trials.len().to_string()),
+                    (
+                        "converged",
+                        if !c.has_target {
+                            "no lab target".into()
+                        } else if c.converged {
+                            "yes".into()
+                        } else {
+                            "no".into()
+                        },
+                    ),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "calibration",
-                "peak (MPa)",
-                "peak error (%)",
-                "E (GPa)",
-                "E error (%)",
-                "modulus scale",
-                "strength scale",
-                "water weakening w",
-                "trials",
-                "converged",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, c)| (id, &c.notes))));
         vec![Section {
             heading: "DEM calibration".into(),

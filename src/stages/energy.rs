@@ -47,34 +47,24 @@ impl TypedStage for Balance {
         )]
     }
     fn report(outputs: &[(String, Arc<EnergyBalance>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, b)| {
-                vec![
-                    format!("`{id}`"),
-                    format!("{:.3}", b.incident_j),
-                    format!("{:.3}", b.reflected_j),
-                    format!("{:.3}", b.transmitted_j),
-                    format!("{:.3}", b.absorbed_j),
-                    format!("{:.3}", b.absorbed_fraction),
-                    format!("{:.3}", b.absorbed_per_volume_j_m3 * 1e-6),
+                [
+                    ("test", format!("`{id}`")),
+                    ("E_i (J)", format!("{:.3}", b.incident_j)),
+                    ("E_r (J)", format!("{:.3}", b.reflected_j)),
+                    ("E_t (J)", format!("{:.3}", b.transmitted_j)),
+                    ("E_a (J)", format!("{:.3}", b.absorbed_j)),
+                    ("η = E_a/E_i", format!("{:.3}", b.absorbed_fraction)),
+                    (
+                        "E_a per volume (MJ/m³)",
+                        format!("{:.3}", b.absorbed_per_volume_j_m3 * 1e-6),
+                    ),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "test",
-                "E_i (J)",
-                "E_r (J)",
-                "E_t (J)",
-                "E_a (J)",
-                "η = E_a/E_i",
-                "E_a per volume (MJ/m³)",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, b)| (id, &b.notes))));
         let cats: Vec<String> = outputs.iter().map(|(id, _)| id.clone()).collect();
         let pick =
@@ -163,29 +153,17 @@ impl TypedStage for Trend {
                 ("E_t", &t.transmitted),
                 ("E_a", &t.absorbed),
             ] {
-                rows.push(vec![
-                    format!("`{id}`"),
-                    name.to_string(),
-                    format!("{:.4}", f.slope),
-                    format!("{:.3}", f.intercept_j),
-                    format!("{:.4}", f.r2),
-                    t.points.len().to_string(),
+                rows.push([
+                    ("trend", format!("`{id}`")),
+                    ("energy", name.to_string()),
+                    ("slope (J/J)", format!("{:.4}", f.slope)),
+                    ("intercept (J)", format!("{:.3}", f.intercept_j)),
+                    ("R²", format!("{:.4}", f.r2)),
+                    ("tests", t.points.len().to_string()),
                 ]);
             }
         }
-        blocks.push(Block::Table(Table {
-            headers: [
-                "trend",
-                "energy",
-                "slope (J/J)",
-                "intercept (J)",
-                "R²",
-                "tests",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        }));
+        blocks.push(Block::Table(Table::keyed(rows)));
         for (id, t) in outputs {
             let x: Vec<f64> = t.points.iter().map(|p| p.incident_j).collect();
             let (lo, hi) = x

@@ -61,44 +61,41 @@ impl TypedStage for Freeze {
         )]
     }
     fn report(outputs: &[(String, Arc<FreezeState>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, s)| {
-                vec![
-                    format!("`{id}`"),
-                    format!("{:.1}", s.temperature_c),
-                    pct(s.degree_of_saturation),
-                    pct(s.ice_fraction_of_pore_water),
-                    pct(s.ice_saturation),
-                    pct(s.unfrozen_water_volumetric),
-                    pct(s.unfrozen_water_gravimetric),
-                    pct(s.effective_liquid_porosity),
-                    format!("{:.2}", s.film_thickness_m * 1e9),
-                    pct(s.surface.pool_liquid_fraction * s.porosity),
-                    format!("{:.2}", s.pressure.sustained_pa * 1e-6),
-                    format!("{:.4}", s.dem.water_particle_linear_expansion),
+                [
+                    ("state", format!("`{id}`")),
+                    ("T (°C)", format!("{:.1}", s.temperature_c)),
+                    ("saturation (%)", pct(s.degree_of_saturation)),
+                    (
+                        "ice fraction of pore water (%)",
+                        pct(s.ice_fraction_of_pore_water),
+                    ),
+                    ("ice saturation (%)", pct(s.ice_saturation)),
+                    ("unfrozen water, vol. (%)", pct(s.unfrozen_water_volumetric)),
+                    (
+                        "unfrozen water, grav. (%)",
+                        pct(s.unfrozen_water_gravimetric),
+                    ),
+                    ("liquid porosity (%)", pct(s.effective_liquid_porosity)),
+                    ("film (nm)", format!("{:.2}", s.film_thickness_m * 1e9)),
+                    (
+                        "bound water liquid, vol. (%)",
+                        pct(s.surface.pool_liquid_fraction * s.porosity),
+                    ),
+                    (
+                        "sustained ice pressure (MPa)",
+                        format!("{:.2}", s.pressure.sustained_pa * 1e-6),
+                    ),
+                    (
+                        "water particle linear growth",
+                        format!("{:.4}", s.dem.water_particle_linear_expansion),
+                    ),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "state",
-                "T (°C)",
-                "saturation (%)",
-                "ice fraction of pore water (%)",
-                "ice saturation (%)",
-                "unfrozen water, vol. (%)",
-                "unfrozen water, grav. (%)",
-                "liquid porosity (%)",
-                "film (nm)",
-                "bound water liquid, vol. (%)",
-                "sustained ice pressure (MPa)",
-                "water particle linear growth",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, s)| (id, &s.notes))));
         vec![Section {
             heading: "Pore water and ice".into(),
@@ -227,45 +224,49 @@ impl TypedStage for Invert {
         )]
     }
     fn report(outputs: &[(String, Arc<T2Spectrum>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, s)| {
                 let st = &s.stats;
                 let c = st.classes.as_ref();
-                vec![
-                    format!("`{id}`"),
-                    format!("{:.5}", st.total_area),
-                    s.signal_units.clone(),
-                    st.t2_log_mean_s
-                        .map(|t| format!("{:.3}", t * 1e3))
-                        .unwrap_or_else(|| "–".into()),
-                    c.map(|c| pct(c.below_10ms)).unwrap_or_else(|| "–".into()),
-                    c.map(|c| pct(c.from_10_to_100ms))
-                        .unwrap_or_else(|| "–".into()),
-                    c.map(|c| pct(c.above_100ms)).unwrap_or_else(|| "–".into()),
-                    s.fit
-                        .as_ref()
-                        .and_then(|f| f.reduced_chi2)
-                        .map(|x| format!("{x:.3}"))
-                        .unwrap_or_else(|| "–".into()),
+                [
+                    ("spectrum", format!("`{id}`")),
+                    (
+                        "total area (zero-time amplitude)",
+                        format!("{:.5}", st.total_area),
+                    ),
+                    ("signal units", s.signal_units.clone()),
+                    (
+                        "T2 log-mean (ms)",
+                        st.t2_log_mean_s
+                            .map(|t| format!("{:.3}", t * 1e3))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
+                    (
+                        "T2 < 10 ms (%)",
+                        c.map(|c| pct(c.below_10ms)).unwrap_or_else(|| "–".into()),
+                    ),
+                    (
+                        "10-100 ms (%)",
+                        c.map(|c| pct(c.from_10_to_100ms))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
+                    (
+                        "> 100 ms (%)",
+                        c.map(|c| pct(c.above_100ms)).unwrap_or_else(|| "–".into()),
+                    ),
+                    (
+                        "χ²/N",
+                        s.fit
+                            .as_ref()
+                            .and_then(|f| f.reduced_chi2)
+                            .map(|x| format!("{x:.3}"))
+                            .unwrap_or_else(|| "–".into()),
+                    ),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "spectrum",
-                "total area (zero-time amplitude)",
-                "signal units",
-                "T2 log-mean (ms)",
-                "T2 < 10 ms (%)",
-                "10-100 ms (%)",
-                "> 100 ms (%)",
-                "χ²/N",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         let lines: Vec<Line> = outputs
             .iter()
             .map(|(id, s)| {

@@ -76,38 +76,37 @@ pub fn gauge_series(r: &BarRecord) -> Series {
 
 /// A table and a gauge plot of bar records.
 pub fn records_section(heading: &str, outputs: &[(String, Arc<BarRecord>)]) -> Vec<Section> {
-    let rows = outputs
+    let rows: Vec<_> = outputs
         .iter()
         .map(|(id, r)| {
-            vec![
-                format!("`{id}`"),
-                r.source.clone(),
-                r.len().to_string(),
-                format!("{:.3}", r.sampling_rate_hz() / 1e6),
-                format!("{:.1}", r.setup.incident.diameter_m * 1e3),
-                format!("{:.0}", r.setup.incident.wave_speed_m_s()),
-                format!(
-                    "{:.1} × {:.1}",
-                    r.specimen.diameter_m * 1e3,
-                    r.specimen.length_m * 1e3
+            [
+                ("node", format!("`{id}`")),
+                ("source", r.source.clone()),
+                ("samples", r.len().to_string()),
+                (
+                    "sampling (MHz)",
+                    format!("{:.3}", r.sampling_rate_hz() / 1e6),
+                ),
+                (
+                    "bar Ø (mm)",
+                    format!("{:.1}", r.setup.incident.diameter_m * 1e3),
+                ),
+                (
+                    "C0 (m/s)",
+                    format!("{:.0}", r.setup.incident.wave_speed_m_s()),
+                ),
+                (
+                    "specimen Ø × L (mm)",
+                    format!(
+                        "{:.1} × {:.1}",
+                        r.specimen.diameter_m * 1e3,
+                        r.specimen.length_m * 1e3
+                    ),
                 ),
             ]
         })
         .collect();
-    let mut blocks = vec![Block::Table(Table {
-        headers: [
-            "node",
-            "source",
-            "samples",
-            "sampling (MHz)",
-            "bar Ø (mm)",
-            "C0 (m/s)",
-            "specimen Ø × L (mm)",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    })];
+    let mut blocks = vec![Block::Table(Table::keyed(rows))];
     for (id, r) in outputs {
         let t: Vec<f64> = (0..r.len()).map(|i| r.time_s(i) * 1e6).collect();
         blocks.push(Block::Figure {
@@ -223,39 +222,38 @@ impl TypedStage for Process {
         ]
     }
     fn report(outputs: &[(String, Arc<signal::ProcessedTest>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, t)| {
                 let s = &t.summary;
-                vec![
-                    format!("`{id}`"),
-                    format!("{:.1}", s.peak_stress_pa * 1e-6),
-                    format!("{:.4}", s.strain_at_peak),
-                    format!("{:.0}", s.mean_strain_rate_per_s),
-                    opt(s.dynamic_modulus_pa, 1e-9, 2),
-                    opt(t.balance.mean_index_to_peak, 1.0, 3),
-                    if t.dispersion_corrected {
-                        "yes".into()
-                    } else {
-                        "no".into()
-                    },
+                [
+                    ("test", format!("`{id}`")),
+                    (
+                        "peak stress (MPa)",
+                        format!("{:.1}", s.peak_stress_pa * 1e-6),
+                    ),
+                    ("strain at peak", format!("{:.4}", s.strain_at_peak)),
+                    (
+                        "mean strain rate (1/s)",
+                        format!("{:.0}", s.mean_strain_rate_per_s),
+                    ),
+                    ("dynamic modulus (GPa)", opt(s.dynamic_modulus_pa, 1e-9, 2)),
+                    (
+                        "mean force-balance index to peak",
+                        opt(t.balance.mean_index_to_peak, 1.0, 3),
+                    ),
+                    (
+                        "dispersion corrected",
+                        if t.dispersion_corrected {
+                            "yes".into()
+                        } else {
+                            "no".into()
+                        },
+                    ),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "test",
-                "peak stress (MPa)",
-                "strain at peak",
-                "mean strain rate (1/s)",
-                "dynamic modulus (GPa)",
-                "mean force-balance index to peak",
-                "dispersion corrected",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, t)| (id, &t.notes))));
         let plot = |title: &str, x: &str, y: &str, lines: Vec<Line>| {
             Figure::Plot(Plot {
@@ -412,39 +410,37 @@ impl TypedStage for Impact {
         v
     }
     fn report(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, r)| {
-                vec![
-                    format!("`{id}`"),
-                    r.model.clone(),
-                    r.gun
-                        .as_ref()
-                        .map(|g| format!("{:.2}", g.gas_pressure_pa * 1e-6))
-                        .unwrap_or_else(|| "given".into()),
-                    format!("{:.2}", r.striker_velocity_m_s),
-                    format!("{:.1}", r.peak_stress_pa * 1e-6),
-                    format!("{:.0}", r.strain_rate_at_peak_per_s),
-                    format!("{:.3}", r.final_damage),
-                    format!("{:.3e}", r.resolution.time_step_s),
+                [
+                    ("case", format!("`{id}`")),
+                    ("specimen model", r.model.clone()),
+                    (
+                        "gas pressure (MPa)",
+                        r.gun
+                            .as_ref()
+                            .map(|g| format!("{:.2}", g.gas_pressure_pa * 1e-6))
+                            .unwrap_or_else(|| "given".into()),
+                    ),
+                    (
+                        "striker velocity (m/s)",
+                        format!("{:.2}", r.striker_velocity_m_s),
+                    ),
+                    (
+                        "true peak stress (MPa)",
+                        format!("{:.1}", r.peak_stress_pa * 1e-6),
+                    ),
+                    (
+                        "true strain rate at peak (1/s)",
+                        format!("{:.0}", r.strain_rate_at_peak_per_s),
+                    ),
+                    ("final damage", format!("{:.3}", r.final_damage)),
+                    ("time step (s)", format!("{:.3e}", r.resolution.time_step_s)),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "case",
-                "specimen model",
-                "gas pressure (MPa)",
-                "striker velocity (m/s)",
-                "true peak stress (MPa)",
-                "true strain rate at peak (1/s)",
-                "final damage",
-                "time step (s)",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, r)| (id, &r.notes))));
         let mut sections = vec![Section {
             heading: "Simulated impacts".into(),

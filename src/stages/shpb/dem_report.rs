@@ -49,17 +49,20 @@ pub fn dem_sections(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
                 )
             })
             .unwrap_or_else(|| "–".into());
-        frag_rows.push(vec![
-            format!("`{id}`"),
-            o.particles.to_string(),
-            format!("{} / {}", o.tensile_cracks, o.shear_cracks),
-            count,
-            largest,
-            mean,
-            u1,
-            fines,
-            class,
-            fractal,
+        frag_rows.push([
+            ("case", format!("`{id}`")),
+            ("particles", o.particles.to_string()),
+            (
+                "cracks tensile / shear",
+                format!("{} / {}", o.tensile_cracks, o.shear_cracks),
+            ),
+            ("fragments", count),
+            ("largest (% mass)", largest),
+            ("mass-weighted mean size (mm)", mean),
+            ("under 1 mm (% mass)", u1),
+            ("fines (% mass)", fines),
+            ("failure class", class),
+            ("crack fractal dimension", fractal),
         ]);
         let e = &o.energy;
         let share = |x: f64| {
@@ -69,15 +72,15 @@ pub fn dem_sections(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
                 format!("{x:.3}")
             }
         };
-        energy_rows.push(vec![
-            format!("`{id}`"),
-            format!("{:.3}", e.face_work_j),
-            share(e.broken_bonds_j),
-            share(e.friction_j),
-            share(e.damping_j),
-            share(e.kinetic_j),
-            share(e.elastic_j),
-            share(e.residual_j),
+        energy_rows.push([
+            ("case", format!("`{id}`")),
+            ("face work W (J)", format!("{:.3}", e.face_work_j)),
+            ("broken bonds", share(e.broken_bonds_j)),
+            ("friction", share(e.friction_j)),
+            ("damping", share(e.damping_j)),
+            ("kinetic", share(e.kinetic_j)),
+            ("elastic", share(e.elastic_j)),
+            ("residual", share(e.residual_j)),
         ]);
         if let Some(f) = &o.fragments {
             lines.push(Line::new(
@@ -88,7 +91,6 @@ pub fn dem_sections(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
             ));
         }
     }
-    let headers = |h: &[&str]| h.iter().map(|s| s.to_string()).collect();
     let mut blocks = vec![
         Block::Text(
             "Fragments are clusters of particles still joined by intact bonds; sizes are equivalent-sphere \
@@ -97,40 +99,14 @@ pub fn dem_sections(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
              powdery when fines ≥ 50 %, else blocky when fragments over 5 mm hold ≥ 75 %, else blocky-powdery."
                 .into(),
         ),
-        Block::Table(Table {
-            headers: headers(&[
-                "case",
-                "particles",
-                "cracks tensile / shear",
-                "fragments",
-                "largest (% mass)",
-                "mass-weighted mean size (mm)",
-                "under 1 mm (% mass)",
-                "fines (% mass)",
-                "failure class",
-                "crack fractal dimension",
-            ]),
-            rows: frag_rows,
-        }),
+        Block::Table(Table::keyed(frag_rows)),
         Block::Text(
             "Energy by mechanism, J (share of the face work W = ∫F1·v1·dt − ∫F2·v2·dt, the absorbed energy \
              E_a): kinetic and elastic are changes over the impact; elastic is negative when broken bonds \
              release locked-in (packing, frost) stress."
                 .into(),
         ),
-        Block::Table(Table {
-            headers: headers(&[
-                "case",
-                "face work W (J)",
-                "broken bonds",
-                "friction",
-                "damping",
-                "kinetic",
-                "elastic",
-                "residual",
-            ]),
-            rows: energy_rows,
-        }),
+        Block::Table(Table::keyed(energy_rows)),
     ];
     if !lines.is_empty() {
         blocks.push(Block::Figure {
