@@ -26,16 +26,10 @@ pub(crate) fn label_value<'a>(label: &'a str, key: &str) -> Option<&'a str> {
         .map(|(_, v)| v.trim())
 }
 
-/// ∫σ dε (trapezoid) of the three-wave curve from its start to the peak
-/// stress, J/m³ (None for an empty curve).
+/// ∫σ dε of the three-wave curve to its peak stress, J/m³
+/// ([`frostrock_energy::energy_to_peak`]).
 pub fn energy_to_peak(t: &ProcessedTest) -> Option<f64> {
-    let (e, s) = (&t.curves.strain_3wave, &t.curves.stress_3wave_pa);
-    let n = e.len().min(s.len());
-    let peak = (0..n).max_by(|&a, &b| s[a].total_cmp(&s[b]))?;
-    let w: f64 = (1..=peak)
-        .map(|i| 0.5 * (s[i] + s[i - 1]) * (e[i] - e[i - 1]))
-        .sum();
-    w.is_finite().then_some(w)
+    energy::energy_to_peak(&t.curves.strain_3wave, &t.curves.stress_3wave_pa)
 }
 
 /// The states from the three fan-ins, matched by label.
@@ -124,31 +118,46 @@ impl TypedStage for Advise {
         let mut blocks = Vec::new();
         let pct = |f: f64| format!("{:+.1} %", 100.0 * (f - 1.0));
         for (id, a) in outputs {
-            let rows = a
+            let rows: Vec<_> = a
                 .states
                 .iter()
                 .map(|s| {
                     let st = &s.state;
-                    vec![
-                        st.label.clone(),
-                        format!("{:.1}", st.dynamic_strength_pa * 1e-6),
-                        st.dynamic_modulus_pa
-                            .map(|e| format!("{:.2}", e * 1e-9))
-                            .unwrap_or_else(|| "–".into()),
-                        format!("{:.0}", st.strain_rate_per_s),
-                        st.energy_to_peak_j_m3
-                            .map(|e| format!("{:.3}", e * 1e-6))
-                            .unwrap_or_else(|| "–".into()),
-                        format!("{:.3}", st.absorbed_fraction),
-                        format!("{:.3}", s.demand_ratio),
-                        s.coupling_ratio
-                            .map(|c| format!("{c:.3}"))
-                            .unwrap_or_else(|| "–".into()),
-                        s.charge_factor
-                            .map(|f| format!("×{f:.3} ({})", pct(f)))
-                            .unwrap_or_else(|| "–".into()),
-                        format!("×{:.3}–{:.3}", s.rule_factor[0], s.rule_factor[1]),
-                        s.comment.clone(),
+                    [
+                        ("state", st.label.clone()),
+                        ("σ_d (MPa)", format!("{:.1}", st.dynamic_strength_pa * 1e-6)),
+                        (
+                            "E_d (GPa)",
+                            st.dynamic_modulus_pa
+                                .map(|e| format!("{:.2}", e * 1e-9))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        ("ε̇ (1/s)", format!("{:.0}", st.strain_rate_per_s)),
+                        (
+                            "∫σdε to peak (MJ/m³)",
+                            st.energy_to_peak_j_m3
+                                .map(|e| format!("{:.3}", e * 1e-6))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        ("η", format!("{:.3}", st.absorbed_fraction)),
+                        ("D/D_ref", format!("{:.3}", s.demand_ratio)),
+                        (
+                            "η_ref/η",
+                            s.coupling_ratio
+                                .map(|c| format!("{c:.3}"))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        (
+                            "charge Q/Q_ref",
+                            s.charge_factor
+                                .map(|f| format!("×{f:.3} ({})", pct(f)))
+                                .unwrap_or_else(|| "–".into()),
+                        ),
+                        (
+                            "rule of thumb",
+                            format!("×{:.3}–{:.3}", s.rule_factor[0], s.rule_factor[1]),
+                        ),
+                        ("where they part", s.comment.clone()),
                     ]
                 })
                 .collect();
@@ -162,24 +171,7 @@ impl TypedStage for Advise {
                     " with one common modulus"
                 }
             )));
-            blocks.push(Block::Table(Table {
-                headers: [
-                    "state",
-                    "σ_d (MPa)",
-                    "E_d (GPa)",
-                    "ε̇ (1/s)",
-                    "∫σdε to peak (MJ/m³)",
-                    "η",
-                    "D/D_ref",
-                    "η_ref/η",
-                    "charge Q/Q_ref",
-                    "rule of thumb",
-                    "where they part",
-                ]
-                .map(String::from)
-                .to_vec(),
-                rows,
-            }));
+            blocks.push(Block::Table(Table::keyed(rows)));
             let cats: Vec<String> = a.states.iter().map(|s| s.state.label.clone()).collect();
             let pick = |f: &dyn Fn(&energy::StateAdvice) -> f64| {
                 a.states.iter().map(f).collect::<Vec<f64>>()

@@ -3,16 +3,14 @@
 
 use std::sync::Arc;
 
+use frostrock_coupling as coupling;
 use frostrock_shpb::signal::{self, ImportParams};
 use frostrock_shpb::sim::{self, ImpactReport};
 use frostrock_shpb::BarRecord;
 
 use super::notes_block;
 
-mod dem_in_bar;
 mod dem_report;
-#[cfg(test)]
-mod dem_tests;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
 use crate::stage::{series, Ctx, FileParam, InputSpec, Inputs, Series, StageError, TypedStage};
 
@@ -78,38 +76,37 @@ pub fn gauge_series(r: &BarRecord) -> Series {
 
 /// A table and a gauge plot of bar records.
 pub fn records_section(heading: &str, outputs: &[(String, Arc<BarRecord>)]) -> Vec<Section> {
-    let rows = outputs
+    let rows: Vec<_> = outputs
         .iter()
         .map(|(id, r)| {
-            vec![
-                format!("`{id}`"),
-                r.source.clone(),
-                r.len().to_string(),
-                format!("{:.3}", r.sampling_rate_hz() / 1e6),
-                format!("{:.1}", r.setup.incident.diameter_m * 1e3),
-                format!("{:.0}", r.setup.incident.wave_speed_m_s()),
-                format!(
-                    "{:.1} × {:.1}",
-                    r.specimen.diameter_m * 1e3,
-                    r.specimen.length_m * 1e3
+            [
+                ("node", format!("`{id}`")),
+                ("source", r.source.clone()),
+                ("samples", r.len().to_string()),
+                (
+                    "sampling (MHz)",
+                    format!("{:.3}", r.sampling_rate_hz() / 1e6),
+                ),
+                (
+                    "bar Ø (mm)",
+                    format!("{:.1}", r.setup.incident.diameter_m * 1e3),
+                ),
+                (
+                    "C0 (m/s)",
+                    format!("{:.0}", r.setup.incident.wave_speed_m_s()),
+                ),
+                (
+                    "specimen Ø × L (mm)",
+                    format!(
+                        "{:.1} × {:.1}",
+                        r.specimen.diameter_m * 1e3,
+                        r.specimen.length_m * 1e3
+                    ),
                 ),
             ]
         })
         .collect();
-    let mut blocks = vec![Block::Table(Table {
-        headers: [
-            "node",
-            "source",
-            "samples",
-            "sampling (MHz)",
-            "bar Ø (mm)",
-            "C0 (m/s)",
-            "specimen Ø × L (mm)",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    })];
+    let mut blocks = vec![Block::Table(Table::keyed(rows))];
     for (id, r) in outputs {
         let t: Vec<f64> = (0..r.len()).map(|i| r.time_s(i) * 1e6).collect();
         blocks.push(Block::Figure {
@@ -225,39 +222,38 @@ impl TypedStage for Process {
         ]
     }
     fn report(outputs: &[(String, Arc<signal::ProcessedTest>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, t)| {
                 let s = &t.summary;
-                vec![
-                    format!("`{id}`"),
-                    format!("{:.1}", s.peak_stress_pa * 1e-6),
-                    format!("{:.4}", s.strain_at_peak),
-                    format!("{:.0}", s.mean_strain_rate_per_s),
-                    opt(s.dynamic_modulus_pa, 1e-9, 2),
-                    opt(t.balance.mean_index_to_peak, 1.0, 3),
-                    if t.dispersion_corrected {
-                        "yes".into()
-                    } else {
-                        "no".into()
-                    },
+                [
+                    ("test", format!("`{id}`")),
+                    (
+                        "peak stress (MPa)",
+                        format!("{:.1}", s.peak_stress_pa * 1e-6),
+                    ),
+                    ("strain at peak", format!("{:.4}", s.strain_at_peak)),
+                    (
+                        "mean strain rate (1/s)",
+                        format!("{:.0}", s.mean_strain_rate_per_s),
+                    ),
+                    ("dynamic modulus (GPa)", opt(s.dynamic_modulus_pa, 1e-9, 2)),
+                    (
+                        "mean force-balance index to peak",
+                        opt(t.balance.mean_index_to_peak, 1.0, 3),
+                    ),
+                    (
+                        "dispersion corrected",
+                        if t.dispersion_corrected {
+                            "yes".into()
+                        } else {
+                            "no".into()
+                        },
+                    ),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "test",
-                "peak stress (MPa)",
-                "strain at peak",
-                "mean strain rate (1/s)",
-                "dynamic modulus (GPa)",
-                "mean force-balance index to peak",
-                "dispersion corrected",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, t)| (id, &t.notes))));
         let plot = |title: &str, x: &str, y: &str, lines: Vec<Line>| {
             Figure::Plot(Plot {
@@ -377,28 +373,8 @@ impl TypedStage for Impact {
     fn run(p: &sim::ImpactParams, inputs: &Inputs, ctx: &Ctx) -> Result<ImpactReport, StageError> {
         let mut p = p.clone();
         if let Some(u) = inputs.optional::<frostrock_dem::UcsResult>("static_test")? {
-            let e = u
-                .youngs_modulus_window_pa
-                .or(u.youngs_modulus_50_pa)
-                .ok_or_else(|| {
-                    StageError::BadInput(
-                        "static_test: the static test has no modulus (see its notes)".into(),
-                    )
-                })?;
-            p.specimen.modulus_gpa = e * 1e-9;
-            p.specimen.strength_mpa = u.peak_stress_pa * 1e-6;
-            p.specimen.strain_at_peak = u.strain_at_peak;
-            p.validate().map_err(|e| {
-                StageError::BadInput(format!(
-                    "the specimen taken from static_test: {}: {}",
-                    e.field, e.message
-                ))
-            })?;
+            coupling::specimen_from_static_test(&mut p, &u).map_err(coupling_error)?;
         }
-        let map = |e: sim::ImpactError| match e {
-            sim::ImpactError::Param(_) => StageError::BadInput(e.to_string()),
-            other => StageError::Failed(other.to_string()),
-        };
         let dem_connected = inputs.type_of("dem_specimen").is_some();
         if p.specimen_model != sim::SpecimenModel::Dem {
             if dem_connected || inputs.type_of("dem_material").is_some() {
@@ -407,12 +383,9 @@ impl TypedStage for Impact {
                     p.specimen_model.name()
                 )));
             }
-            return sim::impact(&p).map_err(map);
+            return sim::impact(&p).map_err(impact_error);
         }
-        dem_impact(p, inputs, ctx.sink).map_err(|e| match e {
-            DemRunError::Stage(e) => e,
-            DemRunError::Impact(e) => map(e),
-        })
+        dem_impact(&p, inputs, ctx.sink)
     }
     fn series(r: &ImpactReport) -> Vec<Series> {
         let mut v = vec![gauge_series(&r.record)];
@@ -437,39 +410,37 @@ impl TypedStage for Impact {
         v
     }
     fn report(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
-        let rows = outputs
+        let rows: Vec<_> = outputs
             .iter()
             .map(|(id, r)| {
-                vec![
-                    format!("`{id}`"),
-                    r.model.clone(),
-                    r.gun
-                        .as_ref()
-                        .map(|g| format!("{:.2}", g.gas_pressure_pa * 1e-6))
-                        .unwrap_or_else(|| "given".into()),
-                    format!("{:.2}", r.striker_velocity_m_s),
-                    format!("{:.1}", r.peak_stress_pa * 1e-6),
-                    format!("{:.0}", r.strain_rate_at_peak_per_s),
-                    format!("{:.3}", r.final_damage),
-                    format!("{:.3e}", r.resolution.time_step_s),
+                [
+                    ("case", format!("`{id}`")),
+                    ("specimen model", r.model.clone()),
+                    (
+                        "gas pressure (MPa)",
+                        r.gun
+                            .as_ref()
+                            .map(|g| format!("{:.2}", g.gas_pressure_pa * 1e-6))
+                            .unwrap_or_else(|| "given".into()),
+                    ),
+                    (
+                        "striker velocity (m/s)",
+                        format!("{:.2}", r.striker_velocity_m_s),
+                    ),
+                    (
+                        "true peak stress (MPa)",
+                        format!("{:.1}", r.peak_stress_pa * 1e-6),
+                    ),
+                    (
+                        "true strain rate at peak (1/s)",
+                        format!("{:.0}", r.strain_rate_at_peak_per_s),
+                    ),
+                    ("final damage", format!("{:.3}", r.final_damage)),
+                    ("time step (s)", format!("{:.3e}", r.resolution.time_step_s)),
                 ]
             })
             .collect();
-        let mut blocks = vec![Block::Table(Table {
-            headers: [
-                "case",
-                "specimen model",
-                "gas pressure (MPa)",
-                "striker velocity (m/s)",
-                "true peak stress (MPa)",
-                "true strain rate at peak (1/s)",
-                "final damage",
-                "time step (s)",
-            ]
-            .map(String::from)
-            .to_vec(),
-            rows,
-        })];
+        let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, r)| (id, &r.notes))));
         let mut sections = vec![Section {
             heading: "Simulated impacts".into(),
@@ -485,84 +456,48 @@ impl TypedStage for Impact {
     }
 }
 
-enum DemRunError {
-    Stage(StageError),
-    Impact(sim::ImpactError),
+/// A coupling error as the runner reports it: bad input (exit code 2) or
+/// the bar simulation's failure.
+fn coupling_error(e: coupling::CouplingError) -> StageError {
+    match e {
+        coupling::CouplingError::BadInput(m) => StageError::BadInput(m),
+        coupling::CouplingError::Impact(e) => impact_error(e),
+    }
+}
+
+fn impact_error(e: sim::ImpactError) -> StageError {
+    match e {
+        sim::ImpactError::Param(_) => StageError::BadInput(e.to_string()),
+        other => StageError::Failed(other.to_string()),
+    }
 }
 
 /// `shpb.impact` with the DEM specimen of the `dem_specimen` input (and the
-/// material of `dem_material` when connected) coupled to the bars.
-/// The DEM solver's phase times go to `sink` (the run log), never into the report.
+/// material of `dem_material` when connected) coupled to the bars
+/// ([`coupling::dem_impact`]). The DEM solver's phase times go to `sink`
+/// (the run log), never into the report.
 fn dem_impact(
-    mut p: sim::ImpactParams,
+    p: &sim::ImpactParams,
     inputs: &Inputs,
     sink: &dyn crate::stage::NodeSink,
-) -> Result<ImpactReport, DemRunError> {
-    use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
-    let bad = |m: String| DemRunError::Stage(StageError::BadInput(m));
-    if inputs.type_of("dem_specimen").is_none() {
-        return Err(bad(
-            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
-        ));
-    }
+) -> Result<ImpactReport, StageError> {
     let spec = match inputs.type_of("dem_specimen") {
+        None => return Err(StageError::BadInput(
+            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
+        )),
         Some("FrozenSpecimen") => Arc::new(
             inputs
-                .one::<frostrock_dem::FrozenSpecimen>("dem_specimen")
-                .map_err(DemRunError::Stage)?
+                .one::<frostrock_dem::FrozenSpecimen>("dem_specimen")?
                 .specimen
                 .clone(),
         ),
-        _ => inputs
-            .one::<frostrock_dem::Specimen>("dem_specimen")
-            .map_err(DemRunError::Stage)?,
+        Some(_) => inputs.one::<frostrock_dem::Specimen>("dem_specimen")?,
     };
-    let material = match inputs
-        .optional::<frostrock_dem::CalibrationResult>("dem_material")
-        .map_err(DemRunError::Stage)?
-    {
+    let material = match inputs.optional::<frostrock_dem::CalibrationResult>("dem_material")? {
         Some(c) => c.material.clone(),
         None => spec.material.clone(),
     };
-    material
-        .validate("dem_material")
-        .map_err(|e| bad(format!("dem material: {e}")))?;
-    let g = bar_geometry(&spec)
-        .ok_or_else(|| bad("dem_specimen: the specimen has no particles".into()))?;
-    p.specimen.length_mm = g.length_m * 1e3;
-    p.specimen.diameter_mm = g.diameter_m * 1e3;
-    p.specimen.density_kg_m3 = g.bulk_density_kg_m3;
-    p.validate().map_err(|e| {
-        bad(format!(
-            "the specimen taken from dem_specimen: {}: {}",
-            e.field, e.message
-        ))
-    })?;
-    let d = p.dem.clone().unwrap_or_default();
-    let bp = BarCouplingParams {
-        damping: d.damping,
-        time_step_safety: d.time_step_safety,
-        max_substeps: d.max_substeps,
-        relax_ratio: d.relax_ratio,
-        relax_steps: d.relax_steps,
-    };
-    bp.validate("dem").map_err(|e| bad(e.to_string()))?;
-    let times = Arc::new(std::sync::Mutex::new(
-        frostrock_dem::solver::PhaseTimes::default(),
-    ));
-    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
-        BarCoupledSpecimen::new(&spec, &material, c.z1, c.z2, c.dt_s, &bp)
-            .map(|s| {
-                Box::new(dem_in_bar::DemInBar::new(s, times.clone())) as Box<dyn sim::Specimen>
-            })
-            .map_err(|e| e.to_string())
-    };
-    let mut r = sim::impact_with(&p, &mut make).map_err(DemRunError::Impact)?;
-    let t = *times.lock().unwrap_or_else(|e| e.into_inner());
-    sink.phase_times("dem.impact", &super::dem::observer::phase_list(&t));
-    r.notes.push(format!(
-        "the specimen table's length, diameter and density were replaced by the DEM specimen's ({:.2} mm, Φ{:.2} mm, {:.0} kg/m³); its modulus {} GPa only sets the record length",
-        p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa
-    ));
+    let (r, times) = coupling::dem_impact(p, &spec, &material).map_err(coupling_error)?;
+    sink.phase_times("dem.impact", &super::dem::observer::phase_list(&times));
     Ok(r)
 }
