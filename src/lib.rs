@@ -21,6 +21,7 @@ pub mod pipeline;
 pub mod replay;
 pub mod report;
 pub mod report_build;
+pub mod report_ctx;
 pub mod run;
 pub mod slurm;
 pub mod stage;

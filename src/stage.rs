@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use crate::artifact::Artifact;
 use crate::report::Section;
+use crate::report_ctx::ReportCtx;
 
 /// One named input of a stage kind.
 #[derive(Debug, Clone, Copy)]
@@ -250,7 +251,7 @@ pub trait Stage: Send + Sync {
     /// Time series to record, from an output.
     fn series(&self, output: &Artifact) -> Vec<Series>;
     /// Report sections for a set of this kind's outputs (id, artifact).
-    fn report(&self, outputs: &[(String, &Artifact)]) -> Vec<Section>;
+    fn report(&self, outputs: &[(String, &Artifact)], ctx: &dyn ReportCtx) -> Vec<Section>;
 }
 
 /// A stage kind written against its crate's types.
@@ -283,8 +284,9 @@ pub trait TypedStage: Send + Sync + 'static {
     fn series(_out: &Self::Output) -> Vec<Series> {
         Vec::new()
     }
-    /// Report sections for all outputs of this kind in a run.
-    fn report(_outputs: &[(String, Arc<Self::Output>)]) -> Vec<Section> {
+    /// Report sections for all outputs of this kind in a run, with what the
+    /// report may read of the run.
+    fn report(_outputs: &[(String, Arc<Self::Output>)], _ctx: &dyn ReportCtx) -> Vec<Section> {
         Vec::new()
     }
 }
@@ -388,12 +390,12 @@ impl<T: TypedStage> Stage for Adapter<T> {
             Err(_) => Vec::new(),
         }
     }
-    fn report(&self, outputs: &[(String, &Artifact)]) -> Vec<Section> {
+    fn report(&self, outputs: &[(String, &Artifact)], ctx: &dyn ReportCtx) -> Vec<Section> {
         let typed: Vec<(String, Arc<T::Output>)> = outputs
             .iter()
             .filter_map(|(id, a)| a.decode::<T::Output>().ok().map(|o| (id.clone(), o)))
             .collect();
-        T::report(&typed)
+        T::report(&typed, ctx)
     }
 }
 

@@ -12,6 +12,7 @@ use frostrock_shpb::signal::ProcessedTest;
 
 use super::notes_block;
 use crate::report::{BarChart, Block, Figure, Section, Table};
+use crate::report_ctx::ReportCtx;
 use crate::stage::{Ctx, InputSpec, Inputs, StageError, TypedStage};
 
 /// `blast.advise`.
@@ -120,7 +121,7 @@ impl TypedStage for Advise {
         let s = states(p, inputs)?;
         energy::advise(p, &s).map_err(|e| StageError::BadInput(e.to_string()))
     }
-    fn report(outputs: &[(String, Arc<BlastAdvice>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<BlastAdvice>)], _: &dyn ReportCtx) -> Vec<Section> {
         let mut blocks = Vec::new();
         let pct = |f: f64| format!("{:+.1} %", 100.0 * (f - 1.0));
         for (id, a) in outputs {

@@ -16,6 +16,7 @@ use frostrock_pore::FreezeState;
 use super::notes_block;
 use crate::artifact::Artifact;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
+use crate::report_ctx::ReportCtx;
 use crate::stage::{series, Ctx, InputSpec, Inputs, Series, StageError, TypedStage};
 use observer::RunnerObserver;
 pub use outputs::{Snapshots, WithOutputs};
@@ -113,7 +114,7 @@ impl TypedStage for Pack {
         let mut obs = RunnerObserver::new(ctx.sink, p.vtk, p.scene);
         dem::pack(&pp, ctx.seed, &mut obs).map_err(err)
     }
-    fn report(outputs: &[(String, Arc<Specimen>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<Specimen>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, s)| {
@@ -195,7 +196,7 @@ impl TypedStage for Drain {
         }
         dem::drain(&pp, &spec).map_err(err)
     }
-    fn report(outputs: &[(String, Arc<Specimen>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<Specimen>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, s)| {
@@ -306,7 +307,7 @@ impl TypedStage for Freeze {
             ],
         )]
     }
-    fn report(outputs: &[(String, Arc<FrozenSpecimen>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<FrozenSpecimen>)], _: &dyn ReportCtx) -> Vec<Section> {
         let mut rows = Vec::new();
         for (id, f) in outputs {
             for s in &f.steps {
@@ -407,7 +408,7 @@ impl TypedStage for Ucs {
             ],
         )]
     }
-    fn report(outputs: &[(String, Arc<UcsResult>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<UcsResult>)], _: &dyn ReportCtx) -> Vec<Section> {
         ucs_section("DEM uniaxial compression", outputs)
     }
 }
@@ -578,7 +579,7 @@ impl TypedStage for Calibrate {
             }
         }
     }
-    fn report(outputs: &[(String, Arc<CalibrationResult>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<CalibrationResult>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, c)| {

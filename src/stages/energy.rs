@@ -8,6 +8,7 @@ use frostrock_shpb::signal::ProcessedTest;
 
 use super::notes_block;
 use crate::report::{BarChart, Block, Figure, Line, LineStyle, Plot, Section, Table};
+use crate::report_ctx::ReportCtx;
 use crate::stage::{series, Ctx, InputSpec, Inputs, Series, StageError, TypedStage};
 
 /// `energy.balance`.
@@ -46,7 +47,7 @@ impl TypedStage for Balance {
             ],
         )]
     }
-    fn report(outputs: &[(String, Arc<EnergyBalance>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<EnergyBalance>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, b)| {
@@ -154,7 +155,7 @@ impl TypedStage for Trend {
             .collect();
         energy::trend(p, &tests).map_err(|e| StageError::BadInput(e.to_string()))
     }
-    fn report(outputs: &[(String, Arc<EnergyTrend>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<EnergyTrend>)], _: &dyn ReportCtx) -> Vec<Section> {
         let mut rows = Vec::new();
         let mut blocks = Vec::new();
         for (id, t) in outputs {

@@ -10,10 +10,9 @@ pub mod blast;
 pub mod dem;
 pub mod energy;
 pub mod pore;
+pub mod rdif;
 pub mod shpb;
 pub mod study;
-pub mod study_compare;
-pub mod study_report;
 #[cfg(test)]
 pub mod testkit;
 
@@ -41,10 +40,10 @@ impl Registry {
             Arc::new(Adapter::<dem::Freeze>::default()),
             Arc::new(Adapter::<dem::Ucs>::default()),
             Arc::new(Adapter::<dem::Calibrate>::default()),
-            Arc::new(Adapter::<study::Rdif>::default()),
+            Arc::new(Adapter::<rdif::Rdif>::default()),
             Arc::new(Adapter::<blast::Advise>::default()),
             Arc::new(Adapter::<study::summary::Summary>::default()),
-            Arc::new(Adapter::<study_compare::Fidelity>::default()),
+            Arc::new(Adapter::<study::fidelity::Fidelity>::default()),
         ];
         Registry { stages }
     }

@@ -10,6 +10,7 @@ use frostrock_pore::{
 
 use super::notes_block;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
+use crate::report_ctx::ReportCtx;
 use crate::stage::{series, Ctx, FileParam, InputSpec, Inputs, Series, StageError, TypedStage};
 
 fn bad(e: PoreError) -> StageError {
@@ -60,7 +61,7 @@ impl TypedStage for Freeze {
             ],
         )]
     }
-    fn report(outputs: &[(String, Arc<FreezeState>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<FreezeState>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, s)| {
@@ -226,7 +227,7 @@ impl TypedStage for Invert {
             &[("t2_s", &s.t2_s), ("amplitude", &s.amplitude)],
         )]
     }
-    fn report(outputs: &[(String, Arc<T2Spectrum>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<T2Spectrum>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, s)| {
@@ -355,7 +356,7 @@ impl TypedStage for Curve {
             ],
         )]
     }
-    fn report(outputs: &[(String, Arc<FreezingCurve>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<FreezingCurve>)], _: &dyn ReportCtx) -> Vec<Section> {
         let mut blocks = Vec::new();
         let mut lines = Vec::new();
         for (id, c) in outputs {

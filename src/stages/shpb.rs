@@ -14,6 +14,7 @@ mod dem_report;
 #[cfg(test)]
 mod dem_tests;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
+use crate::report_ctx::ReportCtx;
 use crate::stage::{series, Ctx, FileParam, InputSpec, Inputs, Series, StageError, TypedStage};
 
 /// `shpb.import`.
@@ -50,7 +51,7 @@ impl TypedStage for Import {
     fn series(r: &BarRecord) -> Vec<Series> {
         vec![gauge_series(r)]
     }
-    fn report(outputs: &[(String, Arc<BarRecord>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<BarRecord>)], _: &dyn ReportCtx) -> Vec<Section> {
         records_section("Bar records (imported)", outputs)
     }
 }
@@ -224,7 +225,7 @@ impl TypedStage for Process {
             ),
         ]
     }
-    fn report(outputs: &[(String, Arc<signal::ProcessedTest>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<signal::ProcessedTest>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, t)| {
@@ -436,7 +437,7 @@ impl TypedStage for Impact {
         }
         v
     }
-    fn report(outputs: &[(String, Arc<ImpactReport>)]) -> Vec<Section> {
+    fn report(outputs: &[(String, Arc<ImpactReport>)], _: &dyn ReportCtx) -> Vec<Section> {
         let rows = outputs
             .iter()
             .map(|(id, r)| {

@@ -1,36 +1,14 @@
-//! The report of `study.fidelity`: for each level its wall time (joined by
-//! the runner from the cache's compute seconds), its values and errors
-//! against the reference, the cheapest level within a few tolerances, and a
-//! plot of wall time against |error| (log axes).
+//! The report of `study.fidelity`: for each level its wall time (joined
+//! from the run's compute seconds, `frostrock_study::fidelity::exclusive_times`),
+//! its values and errors against the reference, the cheapest level within a
+//! few tolerances, and a plot of wall time against |error| (log axes).
 
-use std::collections::BTreeMap;
-use std::sync::Arc;
+use frostrock_study::fidelity::{
+    cheapest_within, front, FidelityStudy, LevelTime, StudyTimes, TOLERANCES,
+};
 
-use super::study_compare::FidelityStudy;
 use crate::report::{fmt_num, Block, Figure, Line, LineStyle, Plot, Section, Table};
-
-/// The wall time one level costs (see `crate::report_build::study_times`).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct LevelTime {
-    /// Sum of the compute seconds of the level's own nodes, s.
-    pub seconds: f64,
-    /// How many nodes (distinct cache entries) that sums.
-    pub nodes: usize,
-    /// Of those, how many have no recorded compute time (not in the sum).
-    pub untimed: usize,
-}
-
-/// Wall times of a study's levels (by level label) and of what they share.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct StudyTimes {
-    /// Per level label.
-    pub levels: BTreeMap<String, LevelTime>,
-    /// The nodes every level needs.
-    pub shared: LevelTime,
-}
-
-/// Tolerances (fractions) for which the cheapest level is named.
-pub const TOLERANCES: [f64; 3] = [0.01, 0.05, 0.10];
+use crate::stages::notes_block;
 
 fn pct(e: Option<f64>) -> String {
     e.map(|e| format!("{:+.2} %", e * 100.0))
@@ -58,30 +36,9 @@ fn time_text(t: Option<&LevelTime>) -> String {
     }
 }
 
-/// The cheapest level (by wall time) whose every defined error is within
-/// `tol`; levels without a time are not candidates.
-pub fn cheapest_within(s: &FidelityStudy, times: &StudyTimes, tol: f64) -> Option<String> {
-    s.levels
-        .iter()
-        .filter(|l| l.errors.iter().flatten().all(|e| e.abs() <= tol))
-        .filter_map(|l| times.levels.get(&l.label).map(|t| (t.seconds, &l.label)))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, l)| l.clone())
-}
-
-/// Report sections of studies; `times` gives the joined wall times of a
-/// study node (by id), None when unknown.
-pub fn sections(
-    outputs: &[(String, Arc<FidelityStudy>)],
-    times: &dyn Fn(&str, &FidelityStudy) -> Option<StudyTimes>,
-) -> Vec<Section> {
-    outputs
-        .iter()
-        .map(|(id, s)| section(id, s, times(id, s).as_ref()))
-        .collect()
-}
-
-fn section(id: &str, s: &FidelityStudy, times: Option<&StudyTimes>) -> Section {
+/// The section of one study; `times` the joined wall times of its levels
+/// (None when the run does not say).
+pub fn section(id: &str, s: &FidelityStudy, times: Option<&StudyTimes>) -> Section {
     let mut headers = vec!["level".to_string(), "wall time (s)".into()];
     let units: Vec<&str> = s
         .levels
@@ -165,10 +122,7 @@ fn section(id: &str, s: &FidelityStudy, times: Option<&StudyTimes>) -> Section {
             figure: Figure::Plot(time_error_plot(s, t)),
         });
     }
-    blocks.extend(super::notes_block(std::iter::once((
-        &id.to_string(),
-        &s.notes,
-    ))));
+    blocks.extend(notes_block(std::iter::once((&id.to_string(), &s.notes))));
     Section {
         heading: format!("Speed against error: {id}"),
         blocks,
@@ -220,76 +174,32 @@ pub fn time_error_plot(s: &FidelityStudy, t: &StudyTimes) -> Plot {
     }
 }
 
-/// The levels (other than the reference) no cheaper level beats on the
-/// worst |error| over the quantities: (wall time, worst |error|), by time.
-pub fn front(s: &FidelityStudy, t: &StudyTimes) -> Vec<(f64, f64)> {
-    let mut pts: Vec<(f64, f64)> = s
-        .levels
-        .iter()
-        .filter(|l| l.label != s.reference)
-        .filter_map(|l| {
-            let worst = l
-                .errors
-                .iter()
-                .flatten()
-                .map(|e| e.abs())
-                .reduce(f64::max)?;
-            Some((t.levels.get(&l.label)?.seconds, worst))
-        })
-        .collect();
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut out: Vec<(f64, f64)> = Vec::new();
-    for p in pts {
-        if out.last().is_none_or(|l| p.1 < l.1) {
-            out.push(p);
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stages::study_compare::{compare, ucs_quantities};
+    use frostrock_study::fidelity::{compare, ucs_quantities};
 
+    /// A coarse level 20 % off in one quantity, 1 s; the reference, 9 s.
     fn study() -> (FidelityStudy, StudyTimes) {
-        let lv =
-            |l: &str, a: f64, b: f64| (l.to_string(), "ucs".to_string(), vec![Some(a), Some(b)]);
         let s = compare(
             ucs_quantities(),
             vec![
-                lv("a", 80.0, 100.0),  // worst 20 %, 1 s
-                lv("b", 70.0, 100.0),  // worst 30 %, 2 s: beaten by a
-                lv("c", 100.0, 95.0),  // worst 5 %, 4 s
-                lv("r", 100.0, 100.0), // reference, 9 s
+                ("a".into(), "ucs".into(), vec![Some(80.0), Some(100.0)]),
+                ("r".into(), "ucs".into(), vec![Some(100.0), Some(100.0)]),
             ],
             "",
         )
         .unwrap();
-        let mut t = StudyTimes::default();
-        for (l, secs) in [("a", 1.0), ("b", 2.0), ("c", 4.0), ("r", 9.0)] {
-            t.levels.insert(
-                l.into(),
-                LevelTime {
-                    seconds: secs,
-                    nodes: 1,
-                    untimed: 0,
-                },
-            );
-        }
+        let level = |seconds| LevelTime {
+            seconds,
+            nodes: 1,
+            untimed: 0,
+        };
+        let t = StudyTimes {
+            levels: [("a".to_string(), level(1.0)), ("r".to_string(), level(9.0))].into(),
+            shared: LevelTime::default(),
+        };
         (s, t)
-    }
-
-    #[test]
-    fn the_front_and_the_cheapest_level_within_a_tolerance() {
-        let (s, t) = study();
-        let f = front(&s, &t);
-        assert_eq!(f.len(), 2);
-        assert_eq!(f[0].0, 1.0);
-        assert!((f[0].1 - 0.2).abs() < 1e-12 && (f[1].1 - 0.05).abs() < 1e-12);
-        assert_eq!(cheapest_within(&s, &t, 0.25).as_deref(), Some("a"));
-        assert_eq!(cheapest_within(&s, &t, 0.10).as_deref(), Some("c"));
-        assert_eq!(cheapest_within(&s, &t, 0.01).as_deref(), Some("r"));
     }
 
     #[test]
@@ -299,10 +209,10 @@ mod tests {
         let Block::Table(table) = &sec.blocks[1] else {
             panic!("a table second")
         };
-        assert_eq!(table.rows.len(), 4);
+        assert_eq!(table.rows.len(), 2);
         assert_eq!(table.rows[0][1], "1.00");
         assert_eq!(table.rows[0][3], "-20.00 %");
-        assert!(table.rows[3][0].ends_with("(reference)"));
+        assert!(table.rows[1][0].ends_with("(reference)"));
         assert!(sec
             .blocks
             .iter()

@@ -1,0 +1,254 @@
+//! The study's lab figures that `study.summary` sets beside the pipeline's
+//! results. They are params (`[nodes.<id>.params.targets]`), each defaulting
+//! to the study's value, so a pipeline run against another study's lab
+//! results names them in its own file.
+
+use frostrock_energy::ParamError;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use crate::rows::{FROZEN_C, WARM_C};
+
+/// One static strength of the lab.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UcsTarget {
+    /// Water state (as in the labels, e.g. `saturated`, `dry`).
+    pub water: String,
+    /// Temperature, °C.
+    pub temperature_c: f64,
+    /// Uniaxial compressive strength, MPa.
+    pub ucs_mpa: f64,
+}
+
+/// The strain rate the lab's bar reached at one gas pressure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RateTarget {
+    /// Gas pressure of the gun, MPa.
+    pub gas_pressure_mpa: f64,
+    /// Mean strain rate, 1/s.
+    pub strain_rate_per_s: f64,
+}
+
+/// The study's lab figures (each default is the study's value).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct StudyTargets {
+    /// Static strengths by water state and temperature. Default: the study's
+    /// static tests, saturated 40.0 MPa at 20 °C and 58.7 MPa at −20 °C, dry
+    /// 52.3 MPa at 20 °C and 57.6 MPa at −20 °C.
+    pub ucs: Vec<UcsTarget>,
+    /// Strain rate per gas pressure. Default: the study's bar tests,
+    /// 200 1/s at 0.25 MPa, 400 1/s at 0.30 MPa, 600 1/s at 0.40 MPa.
+    pub strain_rates: Vec<RateTarget>,
+    /// Calibration tolerance on the static strength and modulus, % (> 0).
+    /// Default 5: the study's tolerance.
+    pub calibration_tolerance_percent: f64,
+    /// Effective (liquid) porosity of the saturated rock, unfrozen and at the
+    /// coldest state, % (> 0). Default [8.59, 6.15]: the study's NMR
+    /// porosity at 20 and −20 °C.
+    pub liquid_porosity_percent: [f64; 2],
+    /// Young's modulus from the 0.05–0.15 % strain window and its scatter,
+    /// GPa (> 0). Default [4.0, 0.2]: the study's static tests.
+    pub youngs_modulus_gpa: [f64; 2],
+    /// Poisson's ratio and its scatter (> 0). Default [0.20, 0.02]: the
+    /// study's static tests.
+    pub poisson_ratio: [f64; 2],
+    /// Angle of the main crack to the axis, ° (0–90). Default 45: the
+    /// study's failed specimens.
+    pub main_crack_angle_deg: f64,
+    /// Incident energy of the bar tests, [low, high], J (> 0). Default
+    /// [100, 300]: the study's energy table.
+    pub incident_energy_j: [f64; 2],
+    /// Threshold of the blasting rule of thumb, °C. Default −10: the
+    /// study's rule.
+    pub rule_threshold_c: f64,
+    /// Rule of thumb: charge cut below the threshold, [low, high], % (0–90).
+    /// Default [15, 20]: the study's rule.
+    pub rule_cut_percent: [f64; 2],
+    /// Rule of thumb: charge raise above the threshold, [low, high], %
+    /// (0–200). Default [8, 10]: the study's rule.
+    pub rule_raise_percent: [f64; 2],
+}
+
+fn ucs(water: &str, temperature_c: f64, ucs_mpa: f64) -> UcsTarget {
+    UcsTarget {
+        water: water.into(),
+        temperature_c,
+        ucs_mpa,
+    }
+}
+
+fn rate(gas_pressure_mpa: f64, strain_rate_per_s: f64) -> RateTarget {
+    RateTarget {
+        gas_pressure_mpa,
+        strain_rate_per_s,
+    }
+}
+
+impl Default for StudyTargets {
+    fn default() -> Self {
+        StudyTargets {
+            ucs: vec![
+                ucs("saturated", 20.0, 40.0),
+                ucs("saturated", -20.0, 58.7),
+                ucs("dry", 20.0, 52.3),
+                ucs("dry", -20.0, 57.6),
+            ],
+            strain_rates: vec![rate(0.25, 200.0), rate(0.30, 400.0), rate(0.40, 600.0)],
+            calibration_tolerance_percent: 5.0,
+            liquid_porosity_percent: [8.59, 6.15],
+            youngs_modulus_gpa: [4.0, 0.2],
+            poisson_ratio: [0.20, 0.02],
+            main_crack_angle_deg: 45.0,
+            incident_energy_j: [100.0, 300.0],
+            rule_threshold_c: -10.0,
+            rule_cut_percent: [15.0, 20.0],
+            rule_raise_percent: [8.0, 10.0],
+        }
+    }
+}
+
+fn check(field: &str, v: f64, lo: f64, hi: f64, open_low: bool) -> Result<(), ParamError> {
+    let above = if open_low { v > lo } else { v >= lo };
+    if v.is_finite() && above && v <= hi {
+        return Ok(());
+    }
+    let open = if open_low { "(" } else { "[" };
+    Err(ParamError {
+        field: format!("targets.{field}"),
+        message: format!("must be in {open}{lo}, {hi}], got {v}"),
+    })
+}
+
+impl StudyTargets {
+    /// Check every figure (dotted keys below `targets`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (i, u) in self.ucs.iter().enumerate() {
+            check(&format!("ucs[{i}].ucs_mpa"), u.ucs_mpa, 0.0, 1e4, true)?;
+            check(
+                &format!("ucs[{i}].temperature_c"),
+                u.temperature_c,
+                -100.0,
+                100.0,
+                false,
+            )?;
+        }
+        for (i, r) in self.strain_rates.iter().enumerate() {
+            check(
+                &format!("strain_rates[{i}].gas_pressure_mpa"),
+                r.gas_pressure_mpa,
+                0.0,
+                100.0,
+                true,
+            )?;
+            check(
+                &format!("strain_rates[{i}].strain_rate_per_s"),
+                r.strain_rate_per_s,
+                0.0,
+                1e6,
+                true,
+            )?;
+        }
+        let positive = [
+            (
+                "calibration_tolerance_percent",
+                self.calibration_tolerance_percent,
+            ),
+            (
+                "liquid_porosity_percent[0]",
+                self.liquid_porosity_percent[0],
+            ),
+            (
+                "liquid_porosity_percent[1]",
+                self.liquid_porosity_percent[1],
+            ),
+            ("youngs_modulus_gpa[0]", self.youngs_modulus_gpa[0]),
+            ("youngs_modulus_gpa[1]", self.youngs_modulus_gpa[1]),
+            ("poisson_ratio[0]", self.poisson_ratio[0]),
+            ("poisson_ratio[1]", self.poisson_ratio[1]),
+            ("incident_energy_j[0]", self.incident_energy_j[0]),
+        ];
+        for (field, v) in positive {
+            check(field, v, 0.0, 1e6, true)?;
+        }
+        let [lo, hi] = self.incident_energy_j;
+        check("incident_energy_j[1]", hi, lo, 1e6, false)?;
+        check(
+            "main_crack_angle_deg",
+            self.main_crack_angle_deg,
+            0.0,
+            90.0,
+            false,
+        )?;
+        check(
+            "rule_threshold_c",
+            self.rule_threshold_c,
+            -100.0,
+            100.0,
+            false,
+        )?;
+        for (name, r, top) in [
+            ("rule_cut_percent", self.rule_cut_percent, 90.0),
+            ("rule_raise_percent", self.rule_raise_percent, 200.0),
+        ] {
+            check(&format!("{name}[0]"), r[0], 0.0, top, false)?;
+            check(&format!("{name}[1]"), r[1], r[0], top, false)?;
+        }
+        Ok(())
+    }
+    /// The lab's static strength of a state, MPa.
+    pub fn ucs_mpa(&self, water: &str, temperature_c: f64) -> Option<f64> {
+        self.ucs
+            .iter()
+            .find(|u| u.water == water && u.temperature_c == temperature_c)
+            .map(|u| u.ucs_mpa)
+    }
+    /// The lab's frozen strength gain of a water state, from [`WARM_C`] to
+    /// [`FROZEN_C`], 1.
+    pub fn frozen_gain(&self, water: &str) -> Option<f64> {
+        Some(self.ucs_mpa(water, FROZEN_C)? / self.ucs_mpa(water, WARM_C)? - 1.0)
+    }
+    /// The calibration tolerance as a fraction.
+    pub fn calibration_tolerance(&self) -> f64 {
+        self.calibration_tolerance_percent / 100.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_are_the_study_and_pass_their_checks() {
+        let t = StudyTargets::default();
+        t.validate().unwrap();
+        assert_eq!(t.ucs_mpa("saturated", -20.0), Some(58.7));
+        assert_eq!(t.ucs_mpa("dry", -10.0), None);
+        assert_eq!(
+            format!("{:+.0} %", 100.0 * t.frozen_gain("saturated").unwrap()),
+            "+47 %"
+        );
+        assert_eq!(
+            format!("{:+.0} %", 100.0 * t.frozen_gain("dry").unwrap()),
+            "+10 %"
+        );
+        assert_eq!(t.calibration_tolerance(), 0.05);
+    }
+
+    #[test]
+    fn a_figure_out_of_range_is_named() {
+        let mut t = StudyTargets::default();
+        t.ucs[1].ucs_mpa = 0.0;
+        assert_eq!(t.validate().unwrap_err().field, "targets.ucs[1].ucs_mpa");
+        let t = StudyTargets {
+            rule_cut_percent: [20.0, 15.0],
+            ..StudyTargets::default()
+        };
+        assert_eq!(
+            t.validate().unwrap_err().field,
+            "targets.rule_cut_percent[1]"
+        );
+    }
+}
