@@ -1,5 +1,5 @@
-//! The study's lab figures ([`crate::targets`], and the NMR table the
-//! freezing curve carries) set beside our results: the lab's value, ours,
+//! The study's lab figures (`docs/brief.md`: [`crate::targets`], and the
+//! NMR table the freezing curve carries) set beside our results: the lab's value, ours,
 //! the difference, and why they part. The reasons are the physics the study
 //! itself states and the models this run used; a figure we do not produce is
 //! said to be missing, never filled in.
