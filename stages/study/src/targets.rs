@@ -35,40 +35,43 @@ pub struct RateTarget {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct StudyTargets {
-    /// Static strengths by water state and temperature. Default: the study's
-    /// static tests, saturated 40.0 MPa at 20 °C and 58.7 MPa at −20 °C, dry
-    /// 52.3 MPa at 20 °C and 57.6 MPa at −20 °C.
+    /// Static strengths by water state and temperature (UCS > 0, at most
+    /// 10,000 MPa; −100 to 100 °C). Default: the study's static tests,
+    /// saturated 40.0 MPa at 20 °C and 58.7 MPa at −20 °C, dry 52.3 MPa at
+    /// 20 °C and 57.6 MPa at −20 °C.
     pub ucs: Vec<UcsTarget>,
-    /// Strain rate per gas pressure. Default: the study's bar tests,
-    /// 200 1/s at 0.25 MPa, 400 1/s at 0.30 MPa, 600 1/s at 0.40 MPa.
+    /// Strain rate per gas pressure (both > 0). Default: the study's bar
+    /// tests, 200 1/s at 0.25 MPa, 400 1/s at 0.30 MPa, 600 1/s at 0.40 MPa.
     pub strain_rates: Vec<RateTarget>,
-    /// Calibration tolerance on the static strength and modulus, % (> 0).
-    /// Default 5: the study's tolerance.
+    /// Calibration tolerance on the static strength and modulus, % (> 0, at
+    /// most 100). Default 5: the study's calibration, within 5 %.
     pub calibration_tolerance_percent: f64,
-    /// Effective (liquid) porosity of the saturated rock, unfrozen and at the
-    /// coldest state, % (> 0). Default [8.59, 6.15]: the study's NMR
-    /// porosity at 20 and −20 °C.
+    /// Effective (liquid) porosity of the saturated rock, unfrozen and
+    /// frozen, % (> 0, at most 100), set beside the coldest saturated state.
+    /// Default [8.59, 6.15]: the study's effective porosity, 8.59 → 6.15 %.
     pub liquid_porosity_percent: [f64; 2],
-    /// Young's modulus from the 0.05–0.15 % strain window and its scatter,
-    /// GPa (> 0). Default [4.0, 0.2]: the study's static tests.
+    /// Young's modulus from the 0.05–0.15 % strain window and the scatter
+    /// quoted with it, GPa (> 0, at most 1,000). Default [4.0, 0.2]: the
+    /// study's 4.0 GPa from that window (the scatter is shown, not compared).
     pub youngs_modulus_gpa: [f64; 2],
-    /// Poisson's ratio and its scatter (> 0). Default [0.20, 0.02]: the
-    /// study's static tests.
+    /// Poisson's ratio and the scatter quoted with it (> 0, at most 0.5).
+    /// Default [0.20, 0.02]: the study's 0.20 (the scatter is shown only).
     pub poisson_ratio: [f64; 2],
     /// Angle of the main crack to the axis, ° (0–90). Default 45: the
-    /// study's failed specimens.
+    /// study's static failure, one main shear crack near 45°.
     pub main_crack_angle_deg: f64,
-    /// Incident energy of the bar tests, [low, high], J (> 0). Default
-    /// [100, 300]: the study's energy table.
+    /// Incident energy of the bar tests, [low, high], J (> 0; read with
+    /// 10 % slack). Default [100, 300]: the study's incident energies.
     pub incident_energy_j: [f64; 2],
-    /// Threshold of the blasting rule of thumb, °C. Default −10: the
-    /// study's rule.
+    /// Threshold of the blasting rule of thumb, °C (−100 to 100). Default
+    /// −10: the study's rule (as `blast.advise`'s `threshold_c`).
     pub rule_threshold_c: f64,
     /// Rule of thumb: charge cut below the threshold, [low, high], % (0–90).
-    /// Default [15, 20]: the study's rule.
+    /// Default [15, 20]: the study's rule (as `blast.advise`'s `rule_cut`).
     pub rule_cut_percent: [f64; 2],
     /// Rule of thumb: charge raise above the threshold, [low, high], %
-    /// (0–200). Default [8, 10]: the study's rule.
+    /// (0–200). Default [8, 10]: the study's rule (as `blast.advise`'s
+    /// `rule_raise`).
     pub rule_raise_percent: [f64; 2],
 }
 
@@ -151,27 +154,27 @@ impl StudyTargets {
                 true,
             )?;
         }
-        let positive = [
+        let [porosity, modulus, nu] = [
+            self.liquid_porosity_percent,
+            self.youngs_modulus_gpa,
+            self.poisson_ratio,
+        ];
+        let open = [
             (
                 "calibration_tolerance_percent",
                 self.calibration_tolerance_percent,
+                100.0,
             ),
-            (
-                "liquid_porosity_percent[0]",
-                self.liquid_porosity_percent[0],
-            ),
-            (
-                "liquid_porosity_percent[1]",
-                self.liquid_porosity_percent[1],
-            ),
-            ("youngs_modulus_gpa[0]", self.youngs_modulus_gpa[0]),
-            ("youngs_modulus_gpa[1]", self.youngs_modulus_gpa[1]),
-            ("poisson_ratio[0]", self.poisson_ratio[0]),
-            ("poisson_ratio[1]", self.poisson_ratio[1]),
-            ("incident_energy_j[0]", self.incident_energy_j[0]),
+            ("liquid_porosity_percent[0]", porosity[0], 100.0),
+            ("liquid_porosity_percent[1]", porosity[1], 100.0),
+            ("youngs_modulus_gpa[0]", modulus[0], 1e3),
+            ("youngs_modulus_gpa[1]", modulus[1], 1e3),
+            ("poisson_ratio[0]", nu[0], 0.5),
+            ("poisson_ratio[1]", nu[1], 0.5),
+            ("incident_energy_j[0]", self.incident_energy_j[0], 1e6),
         ];
-        for (field, v) in positive {
-            check(field, v, 0.0, 1e6, true)?;
+        for (field, v, hi) in open {
+            check(field, v, 0.0, hi, true)?;
         }
         let [lo, hi] = self.incident_energy_j;
         check("incident_energy_j[1]", hi, lo, 1e6, false)?;
