@@ -15,8 +15,8 @@ use serde::Serialize;
 
 use crate::artifact::Artifact;
 use crate::report::Section;
-pub use crate::stage_error::StageError;
 use crate::report_ctx::ReportCtx;
+pub use crate::stage_error::StageError;
 
 /// One named input of a stage kind.
 #[derive(Debug, Clone, Copy)]

@@ -7,9 +7,10 @@ mod scene;
 
 use std::sync::Arc;
 
+use frostrock_coupling as coupling;
 use frostrock_dem::{
     self as dem, CalibrateParams, CalibrationResult, DemError, FreezeParams, FrozenSpecimen, Next,
-    PackParams, PathPoint, Specimen, Trial, UcsParams, UcsResult,
+    PackParams, Specimen, Trial, UcsParams, UcsResult,
 };
 use frostrock_pore::FreezeState;
 
@@ -243,26 +244,8 @@ impl TypedStage for Freeze {
             p.material = Some(m);
         }
         if let Ok(states) = inputs.many::<FreezeState>("pore_states") {
-            let mut path: Vec<PathPoint> = states
-                .iter()
-                .filter(|(_, s)| s.temperature_c < p.start_temperature_c)
-                .map(|(_, s)| PathPoint {
-                    temperature_c: s.temperature_c,
-                    ice_fraction: s.ice_fraction_of_pore_water,
-                    // The growth of water as it turns to ice (g); dem.freeze
-                    // scales it by the ice fraction itself.
-                    ice_volume_expansion: frostrock_pore::constants::freezing_volume_growth(),
-                    sustained_pressure_pa: Some(s.pressure.sustained_pa),
-                })
-                .collect();
-            path.sort_by(|a, b| b.temperature_c.total_cmp(&a.temperature_c));
-            if path.is_empty() {
-                return Err(StageError::BadInput(format!(
-                    "pore_states: no state is colder than start_temperature_c = {} °C",
-                    p.start_temperature_c
-                )));
-            }
-            p.path = path;
+            p.path = coupling::freeze_path(states.iter().map(|(_, s)| &**s), p.start_temperature_c)
+                .map_err(|e| StageError::BadInput(format!("pore_states: {e}")))?;
             p.validate()
                 .map_err(|e| StageError::BadInput(format!("the path from pore_states: {e}")))?;
         }

@@ -5,7 +5,7 @@
 
 use super::bars::RunOutput;
 use super::error::ImpactError;
-use super::impact::GridBar;
+use super::grid::GridBar;
 use super::params::ImpactParams;
 use super::recorder::{anti_alias, sample};
 use super::report::{GunReport, ImpactReport, ResolutionReport};

@@ -12,19 +12,18 @@
 
 use super::assemble::{finish, FinishInfo};
 use super::bars::{run, Line, RunOutput, RunSetup};
-use super::components::RodParams;
 use super::contact::ImpactEnd;
 use super::dispersive::{incident_at_face, incident_channel, transmission_channel, DispersiveBar};
 use super::error::{ImpactError, ParamError};
+use super::grid::grid_bar;
 use super::gun::fire;
 use super::law::DamageLaw;
 use super::params::{ImpactParams, SpecimenModel};
-use super::recorder::{incident_gauge, transmission_gauge, GaugeCells};
+use super::recorder::{incident_gauge, transmission_gauge};
 use super::report::{GunReport, ImpactReport, ResolutionReport};
 use super::shaper::Shaper;
 use super::specimen::{Coupling, ElasticSpecimen, LumpedSpecimen, Specimen, WaveSpecimen};
 use crate::signal::pochhammer::PhaseVelocityTable;
-use crate::BarProps;
 
 /// Largest number of time steps accepted.
 const MAX_STEPS: usize = 20_000_000;
@@ -33,42 +32,6 @@ const MAX_WAVE_WORK: f64 = 4e9;
 
 /// A specimen model ready to run: (model, name that ran, cells, substeps, notes).
 type BuiltSpecimen = (Box<dyn Specimen>, String, usize, usize, Vec<String>);
-
-/// A bar rounded to the simulation grid.
-pub(super) struct GridBar {
-    pub(super) props: BarProps,
-    pub(super) line: Line,
-    pub(super) gauge: GaugeCells,
-}
-
-fn grid_bar(p: &RodParams, dt: f64, key: &str, notes: &mut Vec<String>) -> GridBar {
-    let mut props = p.props();
-    let c0 = props.wave_speed_m_s();
-    let dx = c0 * dt;
-    let cells = ((props.length_m / dx).round() as usize).max(2);
-    let to_spec = ((p.gauge_to_specimen_mm * 1e-3 / dx).round() as usize).clamp(1, cells - 1);
-    let (len, gauge) = (cells as f64 * dx, to_spec as f64 * dx);
-    if (len - props.length_m).abs() > 1e-9 || (gauge - p.gauge_to_specimen_mm * 1e-3).abs() > 1e-9 {
-        notes.push(format!(
-            "{key}: simulated length {:.2} mm and gauge-to-specimen {:.2} mm (rounded to whole cells of {:.3} mm)",
-            len * 1e3,
-            gauge * 1e3,
-            dx * 1e3
-        ));
-    }
-    props.length_m = len;
-    GridBar {
-        line: Line {
-            cells,
-            impedance_kg_s: props.impedance_kg_s(),
-        },
-        gauge: GaugeCells {
-            bar: cells,
-            to_specimen: to_spec,
-        },
-        props,
-    }
-}
 
 /// A caller-supplied specimen factory: given the bars' impedances and step,
 /// build the specimen model (called once, or twice with dispersion).

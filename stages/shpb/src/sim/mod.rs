@@ -13,6 +13,7 @@ pub mod components;
 mod contact;
 mod dispersive;
 pub mod error;
+mod grid;
 pub mod gun;
 mod impact;
 pub mod law;
