@@ -6,7 +6,8 @@
 
 use frostrock_dem::solver::stability::per_particle_critical_dt;
 use frostrock_dem::solver::{Solver, SolverConfig};
-use frostrock_dem::{Phase, Specimen};
+use frostrock_dem::specimen_json::specimen_from_json;
+use frostrock_dem::Phase;
 
 fn pct(v: &mut [f64], q: f64) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -22,7 +23,7 @@ fn main() {
         eprintln!("{path}: {e}");
         std::process::exit(2)
     });
-    let spec = Specimen::from_artifact_json(&text).unwrap_or_else(|e| {
+    let spec = specimen_from_json(&text).unwrap_or_else(|e| {
         eprintln!("{path}: {e}");
         std::process::exit(2)
     });

@@ -10,7 +10,8 @@
 //! (`Specimen::spatially_sorted`), as `dem.pack` does since solver version 4.
 
 use frostrock_dem::solver::PhaseTimes;
-use frostrock_dem::{ucs, DemObserver, Specimen, UcsParams};
+use frostrock_dem::specimen_json::specimen_from_json;
+use frostrock_dem::{ucs, DemObserver, UcsParams};
 use std::time::Instant;
 
 /// Prints the loading rate between progress calls at least 10 s apart.
@@ -73,7 +74,7 @@ fn main() {
         eprintln!("{path}: {e}");
         std::process::exit(2)
     });
-    let spec = Specimen::from_artifact_json(&text).unwrap_or_else(|e| {
+    let spec = specimen_from_json(&text).unwrap_or_else(|e| {
         eprintln!("{path}: {e}");
         std::process::exit(2)
     });

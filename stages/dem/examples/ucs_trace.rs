@@ -7,7 +7,8 @@
 
 use frostrock_dem::solver::walls::WallShape;
 use frostrock_dem::stages::ucs::loaded_solver;
-use frostrock_dem::{Specimen, Vec3};
+use frostrock_dem::specimen_json::specimen_from_json;
+use frostrock_dem::Vec3;
 use std::time::Instant;
 
 fn main() {
@@ -24,7 +25,7 @@ fn main() {
         num(4, 1.0),
     );
     let text = std::fs::read_to_string(path).expect("read");
-    let spec = Specimen::from_artifact_json(&text).unwrap_or_else(|e| {
+    let spec = specimen_from_json(&text).unwrap_or_else(|e| {
         eprintln!("{path}: {e}");
         std::process::exit(2)
     });

@@ -11,6 +11,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod crack_plane;
+pub mod eigen;
 pub mod error;
 pub mod ice;
 pub mod material;
@@ -26,6 +27,7 @@ pub use particles::{PairKind, ParticleId, ParticleSet, Phase};
 pub use vec3::Vec3;
 pub mod observer;
 pub mod specimen;
+pub mod specimen_json;
 pub mod stages;
 
 pub use bench::{bench, packing_text, parse_packing, BenchParams, BenchReport};

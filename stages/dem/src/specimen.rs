@@ -120,17 +120,6 @@ impl Specimen {
         }
     }
 
-    /// Read a specimen from the JSON of a `Specimen` artifact or of a
-    /// `FrozenSpecimen` (its specimen at the end of the path), as a
-    /// pipeline's cache stores them; the error says which failed.
-    pub fn from_artifact_json(text: &str) -> Result<Specimen, String> {
-        match serde_json::from_str::<crate::stages::freeze::FrozenSpecimen>(text) {
-            Ok(f) => Ok(f.specimen),
-            Err(_) => serde_json::from_str(text)
-                .map_err(|e| format!("neither a FrozenSpecimen nor a Specimen: {e}")),
-        }
-    }
-
     /// Intact bonds of each pair kind.
     pub fn intact_bond_counts(&self) -> [u64; 3] {
         let mut c = [0u64; 3];

@@ -2,9 +2,11 @@
 //! plane-plus-uniform mixture, and the small geometry helpers it needs.
 
 use super::slab::Domain;
-use super::MIN_CRACKS;
-use crate::analysis::sym_eigen;
+use crate::eigen::sym_eigen;
 use crate::vec3::Vec3;
+
+/// Cracks needed for a plane.
+pub const MIN_CRACKS: usize = 10;
 
 /// A point or a line: the middle principal variance below 1e-12 of the largest.
 pub(super) fn degenerate(pts: &[Vec3]) -> bool {

@@ -48,8 +48,6 @@ use crate::specimen::Cylinder;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
 
-/// Cracks needed for a plane.
-pub const MIN_CRACKS: usize = 10;
 /// Slab half-width per median nearest-neighbour distance of the cracks.
 pub const HALF_WIDTH_PER_SPACING: f64 = 2.0;
 /// Normals of the coarse hemisphere grid.
@@ -58,16 +56,9 @@ const COARSE_NORMALS: usize = 4000;
 const CANDIDATES: usize = 6;
 /// Smallest angle between two candidates, degrees.
 const CANDIDATE_SEPARATION_DEG: f64 = 8.0;
-/// Local grid: steps of this many degrees, ± `FINE_STEPS` of them.
-const FINE_STEP_DEG: f64 = 0.5;
-const FINE_STEPS: i32 = 8;
 /// Largest turn of the normal by the refinement, degrees (beyond it the
 /// refinement has left the slab's plane and the slab's normal is kept).
 const REFINE_MAX_TURN_DEG: f64 = 10.0;
-/// Halton points of the background volume.
-const REFERENCE_POINTS: usize = 20_000;
-/// Largest number of cracks used for the spacing estimate.
-const SPACING_SAMPLE: usize = 1000;
 
 /// Options of [`find_main_crack`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -299,5 +290,6 @@ impl Prepared {
 mod em;
 mod slab;
 
+pub use em::MIN_CRACKS;
 use em::{angle_between, degenerate, refine_em};
-use slab::{hemisphere, local_grid, median_spacing, slab_search, Domain};
+use slab::{hemisphere, local_grid, median_spacing, slab_search, Domain, REFERENCE_POINTS};

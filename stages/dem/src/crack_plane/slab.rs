@@ -2,10 +2,17 @@
 //! z-axis cylinder filled with Halton points), the hemisphere and local
 //! grids of normals, the densest slab for one normal, the crack spacing.
 
-use super::{FINE_STEPS, FINE_STEP_DEG, REFERENCE_POINTS, SPACING_SAMPLE};
 use crate::specimen::Cylinder;
 use crate::vec3::Vec3;
 use rayon::prelude::*;
+
+/// Local grid: steps of this many degrees, ± `FINE_STEPS` of them.
+const FINE_STEP_DEG: f64 = 0.5;
+const FINE_STEPS: i32 = 8;
+/// Halton points of the background volume.
+pub(super) const REFERENCE_POINTS: usize = 20_000;
+/// Largest number of cracks used for the spacing estimate.
+const SPACING_SAMPLE: usize = 1000;
 
 /// Best offset for one normal: (score, offset of the slab centre).
 pub(super) fn slab_search(
