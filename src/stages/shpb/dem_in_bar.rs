@@ -67,7 +67,7 @@ impl Specimen for DemInBar {
     }
     fn outcome(&mut self) -> Option<SpecimenOutcome> {
         self.inner.take().map(|s| {
-            *self.times.lock().unwrap_or_else(|e| e.into_inner()) = s.solver().times;
+            *self.times.lock().unwrap_or_else(|e| e.into_inner()) = s.solver().times();
             outcome(s.finish())
         })
     }

@@ -14,8 +14,8 @@ fn step(c: &mut Criterion) {
     let n = sp.particles.len();
     let (mut s, _, _) = loaded_solver(&sp, &sp.material, 0.7, 1.0, 1.0).expect("solver");
     let v = sp.cylinder.height_m;
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
+    s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
+    s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
     let mut g = c.benchmark_group("dem");
     g.throughput(criterion::Throughput::Elements(n as u64));
     g.bench_function(format!("step_{n}_particles"), |b| {

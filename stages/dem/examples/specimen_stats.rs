@@ -42,27 +42,28 @@ fn main() {
         std::process::exit(1)
     });
     s.step().expect("one step");
-    let n = s.particles.len();
-    let pairs = s.contacts.pairs.len();
-    let touching = s.contacts.normal_n.iter().filter(|&&f| f != 0.0).count();
-    let intact = s.bonds.intact();
+    let st = &s.state;
+    let n = st.particles.len();
+    let pairs = st.contacts.pairs.len();
+    let touching = st.contacts.normal_n.iter().filter(|&&f| f != 0.0).count();
+    let intact = st.bonds.intact();
     println!(
         "{n} particles ({} water), ice fraction {:.3}: {pairs} candidate pairs ({:.2} a particle), {touching} touching ({:.2}), {intact} intact bonds ({:.2}) of {}",
-        s.particles.count(Phase::Water),
-        s.ice_fraction(),
+        s.state.particles.count(Phase::Water),
+        s.state.ice_fraction(),
         pairs as f64 / n as f64,
         touching as f64 / n as f64,
         intact as f64 / n as f64,
-        s.bonds.records.len()
+        s.state.bonds.records.len()
     );
     println!(
         "dt {:.4e} s = {} × critical {:.4e} s",
-        s.dt_s, s.config.time_step_safety, s.critical_dt_s
+        s.state.dt_s, s.config.time_step_safety, s.state.critical_dt_s
     );
-    let dt = per_particle_critical_dt(&s);
+    let dt = per_particle_critical_dt(&s.state);
     for ph in [Phase::Rock, Phase::Water] {
         let mut v: Vec<f64> = (0..n)
-            .filter(|&i| s.particles.phase[i] == ph)
+            .filter(|&i| s.state.particles.phase[i] == ph)
             .map(|i| dt[i])
             .collect();
         if v.is_empty() {

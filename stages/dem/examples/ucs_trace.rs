@@ -6,8 +6,8 @@
 //! `cargo run --release -p frostrock-dem --example ucs_trace -- <Specimen or FrozenSpecimen JSON> [strain_rate_per_s] [steps] [every] [mass_scaling_gain]`
 
 use frostrock_dem::solver::walls::WallShape;
-use frostrock_dem::stages::ucs::loaded_solver;
 use frostrock_dem::specimen_json::specimen_from_json;
+use frostrock_dem::stages::ucs::loaded_solver;
 use frostrock_dem::Vec3;
 use std::time::Instant;
 
@@ -34,19 +34,23 @@ fn main() {
     let n = spec.particles.len() as f64;
     let (mut s, zlo, zhi) = loaded_solver(&spec, &spec.material, 0.7, 1.0, gain).expect("solver");
     let v = rate * (zhi - zlo);
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
-    println!("dt {:.4e} s, mass scaling {:?}", s.dt_s, s.mass_scaling);
+    s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
+    s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
+    println!(
+        "dt {:.4e} s, mass scaling {:?}",
+        s.state.dt_s, s.state.mass_scaling
+    );
     let mut t0 = Instant::now();
-    let mut ph0 = s.times;
+    let mut ph0 = s.times();
     for k in 1..=steps {
         s.step().expect("step");
         if k % every == 0 {
             let el = t0.elapsed().as_secs_f64();
-            let ph = s.times;
-            let touching = s.contacts.normal_n.iter().filter(|&&f| f != 0.0).count();
-            let intact = s.bonds.intact();
-            let gap = match (s.walls[0].shape, s.walls[1].shape) {
+            let ph = s.times();
+            let st = &s.state;
+            let touching = st.contacts.normal_n.iter().filter(|&&f| f != 0.0).count();
+            let intact = st.bonds.intact();
+            let gap = match (s.state.walls[0].shape, s.state.walls[1].shape) {
                 (WallShape::Plane { point_m: a, .. }, WallShape::Plane { point_m: b, .. }) => {
                     b.z - a.z
                 }
@@ -56,7 +60,7 @@ fn main() {
                 "step {k:6}  strain {:.4} %  {:.2e} ps/s  pairs {} touching {} intact {}  interval s: neigh {:.2} pairs {:.2} integ {:.2} walls {:.2}",
                 100.0 * (1.0 - gap / (zhi - zlo)),
                 every as f64 * n / el,
-                s.contacts.pairs.len(),
+                s.state.contacts.pairs.len(),
                 touching,
                 intact,
                 ph.neighbours_s - ph0.neighbours_s,

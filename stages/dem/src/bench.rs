@@ -8,7 +8,7 @@ use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::solver::bonds::BondRecord;
-use crate::solver::PhaseTimes;
+use crate::solver::{Kernel, PhaseTimes};
 use crate::specimen::{Cylinder, PackReport, Specimen};
 use crate::stages::pack::{pack, PackParams};
 use crate::stages::ucs::loaded_solver;
@@ -297,6 +297,7 @@ struct Run {
     touching_contacts: u64,
     time_step_s: f64,
     integrate_prefetch: Option<bool>,
+    kernel: Kernel,
     digest: blake3::Hash,
 }
 
@@ -312,10 +313,10 @@ fn timed_run(spec: &Specimen, params: &BenchParams) -> Result<Run, DemError> {
         1.0,
     )?;
     let v = params.strain_rate_per_s * spec.cylinder.height_m;
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
+    s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
+    s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
     s.step()?;
-    s.times = PhaseTimes::default();
+    s.reset_times();
     let builds0 = s.rebuilds();
     let c0 = process_cpu_s();
     let t1 = Instant::now();
@@ -329,19 +330,20 @@ fn timed_run(spec: &Specimen, params: &BenchParams) -> Result<Run, DemError> {
         _ => None,
     };
     let mut hasher = blake3::Hasher::new();
-    for w in s.state_words() {
+    for w in s.state.state_words() {
         hasher.update(&w.to_le_bytes());
     }
     Ok(Run {
         setup_s,
         wall_s,
         cpu_s,
-        times: s.times,
+        times: s.times(),
         rebuilds: s.rebuilds() - builds0,
-        verlet_pairs: s.contacts.pairs.len() as u64,
-        touching_contacts: s.contact_count() as u64,
-        time_step_s: s.dt_s,
+        verlet_pairs: s.state.contacts.pairs.len() as u64,
+        touching_contacts: s.state.contact_count() as u64,
+        time_step_s: s.state.dt_s,
         integrate_prefetch: s.integrate_prefetch(),
+        kernel: s.kernel(),
         digest: hasher.finalize(),
     })
 }
@@ -387,7 +389,7 @@ pub fn bench(
         cpu_s: m.cpu_s,
         setup_s: built_s + runs[0].setup_s,
         time_step_s: m.time_step_s,
-        pair_kernel: crate::solver::pairs::pair_kernel().name().to_string(),
+        pair_kernel: m.kernel.name().to_string(),
         state_blake3: runs[0].digest.to_hex().to_string(),
         runs_bit_identical,
         cpu_model: cpu_model(),

@@ -341,7 +341,7 @@ impl Default for Mechanisms {
 /// The state a specimen's bonds feel: temperature, ice fraction of the
 /// pore water, the specimen's degree of saturation and the strain rate the
 /// strengths take.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BondState {
     /// Ice fraction of the pore water f ∈ [0, 1].
     pub ice_fraction: f64,

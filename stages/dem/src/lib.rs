@@ -7,6 +7,7 @@
 //! The crate is pure: parameter structs, artifacts and functions. Logging goes
 //! through [`observer::DemObserver`], whose methods do nothing by default.
 #![warn(missing_docs)]
+#![deny(unsafe_code)]
 
 pub mod analysis;
 pub mod bench;

@@ -402,7 +402,7 @@ impl MaterialParams {
 }
 
 /// SI values of one pair type, as the solver uses them.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairSi {
     /// Contact effective modulus, Pa (with the ice stiffening applied).
     pub contact_modulus_pa: f64,
@@ -427,7 +427,7 @@ pub struct PairSi {
 }
 
 /// Per-pair SI table, indexed by [`PairKind::index`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairTable {
     /// The three pair types.
     pub pairs: [PairSi; 3],

@@ -51,10 +51,10 @@ pub fn offer_snapshot(obs: &mut dyn DemObserver, stage: &str, s: &crate::solver:
     }
     let stress = crate::solver::measure::particle_stress_pa(s);
     let snap = Snapshot {
-        particles: &s.particles,
-        bonds: s.bond_records(),
-        cracks: &s.cracks,
+        particles: &s.state.particles,
+        bonds: s.state.bond_records(),
+        cracks: &s.state.cracks,
         stress_pa: &stress,
     };
-    obs.snapshot(stage, s.time_s, &snap);
+    obs.snapshot(stage, s.state.time_s, &snap);
 }

@@ -4,6 +4,9 @@ use crate::vec3::Vec3;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+/// Kelvin at 0 °C.
+pub const ZERO_C_K: f64 = 273.15;
+
 /// Index of a particle in a [`ParticleSet`].
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, JsonSchema,

@@ -28,18 +28,21 @@ fn run(threads: usize, mass_scaling_gain: f64) -> Vec<u64> {
             c.damping = 0.7;
             c.mass_scaling_gain = mass_scaling_gain;
             let mut s = Solver::new(p, bonds, Vec::new(), m, 0.0, c).unwrap();
-            assert_eq!(s.mass_scaling.scaled_particles > 0, mass_scaling_gain > 1.0);
+            assert_eq!(
+                s.state.mass_scaling.scaled_particles > 0,
+                mass_scaling_gain > 1.0
+            );
             for _ in 0..400 {
                 s.step().unwrap();
             }
             assert!(
-                !s.cracks.is_empty() && s.bonds.intact() > 0,
+                !s.state.cracks.is_empty() && s.state.bonds.intact() > 0,
                 "the run must break some bonds"
             );
             // Every value a step writes, then the derived energy and cracks.
-            let mut bits = s.state_words();
-            bits.push(s.energy().total_j().to_bits());
-            bits.push(s.cracks.len() as u64);
+            let mut bits = s.state.state_words();
+            bits.push(s.state.energy().total_j().to_bits());
+            bits.push(s.state.cracks.len() as u64);
             bits
         })
 }

@@ -28,14 +28,14 @@ fn pair_oscillation(dt: f64, t: f64, v0: f64) -> (f64, f64) {
         MaterialParams::default(),
         Some(dt),
     );
-    let k = s.bonds.geometry[0].kn_area;
+    let k = s.state.bonds.geometry[0].kn_area;
     let omega = (2.0 * k / m).sqrt();
     // Leapfrog: the stored velocity is v(t − Δt/2); start it so that v(0) = v0.
     let steps = (t / dt).round() as u64;
     for _ in 0..steps {
         s.step().unwrap();
     }
-    let u = (s.particles.position_m[1].x - s.particles.position_m[0].x) - 2.0 * R - GAP;
+    let u = (s.state.particles.position_m[1].x - s.state.particles.position_m[0].x) - 2.0 * R - GAP;
     // Exact: u(t) = (2·v0/ω)·sin(ω·t) for the velocity given at t = −Δt/2 (phase error O(Δt²)).
     (u, 2.0 * v0 / omega * (omega * steps as f64 * dt).sin())
 }
@@ -71,7 +71,7 @@ fn energy_drift_is_bounded_over_1e5_steps_without_damping() {
         *w = Vec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5) * 2.0;
     }
     let mut s = solver(p, bonds, MaterialParams::default(), None);
-    let e0 = s.energy().total_j();
+    let e0 = s.state.energy().total_j();
     let mut lo = f64::MAX;
     let mut hi = f64::MIN;
     let mut first = 0.0;
@@ -80,7 +80,7 @@ fn energy_drift_is_bounded_over_1e5_steps_without_damping() {
     for k in 0..n {
         s.step().unwrap();
         if k % 100 == 0 {
-            let e = s.energy().total_j();
+            let e = s.state.energy().total_j();
             lo = lo.min(e);
             hi = hi.max(e);
             if k < 10_000 {
@@ -91,7 +91,7 @@ fn energy_drift_is_bounded_over_1e5_steps_without_damping() {
             }
         }
     }
-    assert_eq!(s.bonds.intact(), 54, "no bond may break");
+    assert_eq!(s.state.bonds.intact(), 54, "no bond may break");
     let fluct = (hi - lo) / e0;
     let drift = (last - first).abs() / first;
     // Leapfrog half-step energies fluctuate O((ωΔt)²); the secular drift must be far smaller.
@@ -105,18 +105,18 @@ fn time_step_at_099_critical_is_stable_and_at_11_is_caught() {
         let (mut p, bonds) = bonded_cube_gap(2, R, GAP);
         p.velocity_m_per_s[0] = Vec3::new(1e-3, 0.0, 0.0);
         let probe = solver(p.clone(), bonds.clone(), MaterialParams::default(), None);
-        let dt = factor * probe.critical_dt_s;
+        let dt = factor * probe.state.critical_dt_s;
         let mut c = frostrock_dem::solver::SolverConfig::for_particles(&p);
         c.damping = 0.0;
         c.fixed_time_step_s = Some(dt);
         frostrock_dem::solver::Solver::new(p, bonds, Vec::new(), MaterialParams::default(), 0.0, c)
     };
     let mut s = mk(0.99).expect("0.99 of critical is accepted");
-    let e0 = s.energy().total_j();
+    let e0 = s.state.energy().total_j();
     for _ in 0..20_000 {
         s.step().expect("stable");
     }
-    let e1 = s.energy().total_j();
+    let e1 = s.state.energy().total_j();
     assert!((e1 - e0).abs() / e0 < 0.5, "energy {e0} -> {e1}");
     match mk(1.1) {
         Err(DemError::Unstable {
@@ -138,7 +138,7 @@ fn an_unstable_step_forced_past_the_check_is_caught_at_run_time() {
     let probe = solver(p.clone(), bonds.clone(), MaterialParams::default(), None);
     let mut c = frostrock_dem::solver::SolverConfig::for_particles(&p);
     c.damping = 0.0;
-    c.fixed_time_step_s = Some(4.0 * probe.critical_dt_s);
+    c.fixed_time_step_s = Some(4.0 * probe.state.critical_dt_s);
     c.skip_time_step_check = true;
     let mut s =
         frostrock_dem::solver::Solver::new(p, bonds, Vec::new(), MaterialParams::default(), 0.0, c)
@@ -193,12 +193,12 @@ fn stiffness_contrast_1000_to_1_keeps_both_contact_durations() {
     );
     let tc_soft = std::f64::consts::PI * (0.5 * mw / kw).sqrt();
     let mut t_soft = 0.0;
-    let e0 = s.energy().total_j();
-    while s.time_s < 3.0 * tc_soft {
+    let e0 = s.state.energy().total_j();
+    while s.state.time_s < 3.0 * tc_soft {
         s.step().unwrap();
-        for (k, pair) in s.contacts.pairs.iter().enumerate() {
-            if *pair == [2, 3] && s.contacts.normal_n[k] > 0.0 {
-                t_soft += s.dt_s;
+        for (k, pair) in s.state.contacts.pairs.iter().enumerate() {
+            if *pair == [2, 3] && s.state.contacts.normal_n[k] > 0.0 {
+                t_soft += s.state.dt_s;
             }
         }
     }
@@ -206,11 +206,11 @@ fn stiffness_contrast_1000_to_1_keeps_both_contact_durations() {
         (t_soft - tc_soft).abs() / tc_soft < 5e-3,
         "soft contact {t_soft:e} vs {tc_soft:e}"
     );
-    let e1 = s.energy().total_j();
+    let e1 = s.state.energy().total_j();
     assert!((e1 - e0).abs() / e0 < 1e-2, "energy {e0} -> {e1}");
     assert!(
-        s.particles.velocity_m_per_s[3].x > 0.99 * v0
-            && s.particles.velocity_m_per_s[1].x > 0.99 * v0
+        s.state.particles.velocity_m_per_s[3].x > 0.99 * v0
+            && s.state.particles.velocity_m_per_s[1].x > 0.99 * v0
     );
 }
 
@@ -225,19 +225,19 @@ fn all_bonds_broken_fragments_fly_apart() {
     m.rock_rock.bond_tensile_strength_mpa = 0.1;
     m.rock_rock.bond_cohesion_mpa = 0.1;
     let mut s = solver(p, bonds, m, None);
-    let e0 = s.energy().total_j();
+    let e0 = s.state.energy().total_j();
     for _ in 0..20_000 {
         s.step().unwrap();
     }
-    assert_eq!(s.bonds.intact(), 0);
-    assert_eq!(s.cracks.len(), 54);
-    assert_eq!(s.contact_count(), 0, "fragments must have separated");
-    assert!(s.energy().total_j() <= e0 * 1.001);
+    assert_eq!(s.state.bonds.intact(), 0);
+    assert_eq!(s.state.cracks.len(), 54);
+    assert_eq!(s.state.contact_count(), 0, "fragments must have separated");
+    assert!(s.state.energy().total_j() <= e0 * 1.001);
     // Every particle still moves away from the centre.
-    for i in 0..s.particles.len() {
-        let r = s.particles.position_m[i] - c;
+    for i in 0..s.state.particles.len() {
+        let r = s.state.particles.position_m[i] - c;
         if r.norm() > 1e-9 {
-            assert!(s.particles.velocity_m_per_s[i].dot(r) > 0.0);
+            assert!(s.state.particles.velocity_m_per_s[i].dot(r) > 0.0);
         }
     }
 }
@@ -251,19 +251,19 @@ fn initially_overlapping_particles_separate_with_the_stored_energy() {
     ]);
     // Release from rest has an energy error of order (ωΔt)²: small safety factor.
     let mut s = solver_safety(p, vec![], MaterialParams::default(), 0.05);
-    let e0 = s.energy().total_j();
+    let e0 = s.state.energy().total_j();
     assert!(e0 > 0.0);
-    while s.step < 10 || s.contact_count() > 0 {
+    while s.state.step < 10 || s.state.contact_count() > 0 {
         s.step().unwrap();
     }
     s.step().unwrap();
-    let ek = s.energy().kinetic_j;
+    let ek = s.state.energy().kinetic_j;
     assert!((ek - e0).abs() / e0 < 1e-2, "kinetic {ek} vs stored {e0}");
 }
 
 /// Σ m·v, kg·m/s, and Σ m·|v| (its scale).
 fn momentum(s: &frostrock_dem::solver::Solver) -> (Vec3, f64) {
-    let p = &s.particles;
+    let p = &s.state.particles;
     (p.mass_kg.iter().zip(&p.velocity_m_per_s)).fold((Vec3::ZERO, 0.0), |(a, b), (m, v)| {
         (a + *v * *m, b + m * v.norm())
     })

@@ -126,14 +126,14 @@ fn the_target_step_is_kept_when_a_particle_gains_contacts() {
     c.mass_scaling_gain = 1.6;
     let mut s = Solver::new(p, Vec::new(), Vec::new(), MaterialParams::default(), 0.0, c)
         .expect("solver builds");
-    let dt0 = s.dt_s;
-    let start = s.mass_scaling;
+    let dt0 = s.state.dt_s;
+    let start = s.state.mass_scaling;
     let mut lowest = dt0;
     for _ in 0..1_000 {
         s.step().unwrap();
-        lowest = lowest.min(s.dt_s);
+        lowest = lowest.min(s.state.dt_s);
     }
-    let now = s.mass_scaling;
+    let now = s.state.mass_scaling;
     assert!(
         lowest >= dt0 * (1.0 - 1e-9),
         "step {dt0:e} fell to {lowest:e}"
@@ -142,8 +142,8 @@ fn the_target_step_is_kept_when_a_particle_gains_contacts() {
         now.largest_factor > 1.9 * start.largest_factor,
         "the middle particle was lifted again: {start:?} -> {now:?}"
     );
-    let e = s.energy();
-    let d = s.dissipation();
+    let e = s.state.energy();
+    let d = s.state.dissipation();
     assert!(
         d.external_j > 0.01 * d.input_j(),
         "the lift's energy is booked: {d:?}"

@@ -26,8 +26,8 @@ fn pair(r: f64, delta: f64) -> frostrock_dem::solver::Solver {
 fn affine_mean_stress_matches_the_two_sphere_closed_form() {
     let (r, delta, v) = (1e-3, 2e-6, 1e-6);
     let s = pair(r, delta);
-    let e = s.table.pairs[0].contact_modulus_pa;
-    let d = (s.particles.position_m[1] - s.particles.position_m[0]).norm();
+    let e = s.state.table.pairs[0].contact_modulus_pa;
+    let d = (s.state.particles.position_m[1] - s.state.particles.position_m[0]).norm();
     let k = contact_normal_stiffness(e, r, r);
     // p = (1/3V)·F·d with F = k·δ (Love–Weber trace of one pair).
     let p0 = k * (2.0 * r - d) * d / (3.0 * v);

@@ -35,17 +35,18 @@ fn loads(spec: &Specimen) -> Vec<(Vec3, Vec3)> {
         cfg,
     )
     .unwrap();
-    let v0 = s.particles.velocity_m_per_s.clone();
-    let w0 = s.particles.angular_velocity_rad_per_s.clone();
+    let v0 = s.state.particles.velocity_m_per_s.clone();
+    let w0 = s.state.particles.angular_velocity_rad_per_s.clone();
     s.step().unwrap();
     // Recover F and M from the velocity change (no damping, no walls).
-    (0..s.particles.len())
+    (0..s.state.particles.len())
         .map(|i| {
-            let m = s.particles.mass_kg[i];
-            let inertia = s.particles.inertia(i);
+            let m = s.state.particles.mass_kg[i];
+            let inertia = s.state.particles.inertia(i);
             (
-                (s.particles.velocity_m_per_s[i] - v0[i]) * (m / s.dt_s),
-                (s.particles.angular_velocity_rad_per_s[i] - w0[i]) * (inertia / s.dt_s),
+                (s.state.particles.velocity_m_per_s[i] - v0[i]) * (m / s.state.dt_s),
+                (s.state.particles.angular_velocity_rad_per_s[i] - w0[i])
+                    * (inertia / s.state.dt_s),
             )
         })
         .collect()
@@ -83,13 +84,13 @@ fn a_loaded_bond_with_swapped_ends_gives_the_same_loads() {
         SolverConfig::for_particles(&two()),
     )
     .unwrap();
-    s.particles.velocity_m_per_s[0] = Vec3::new(0.02, -0.01, 0.03);
-    s.particles.angular_velocity_rad_per_s[0] = Vec3::new(3.0, -2.0, 40.0);
-    s.particles.angular_velocity_rad_per_s[1] = Vec3::new(-1.0, 5.0, -25.0);
+    s.state.particles.velocity_m_per_s[0] = Vec3::new(0.02, -0.01, 0.03);
+    s.state.particles.angular_velocity_rad_per_s[0] = Vec3::new(3.0, -2.0, 40.0);
+    s.state.particles.angular_velocity_rad_per_s[1] = Vec3::new(-1.0, 5.0, -25.0);
     for _ in 0..5 {
         s.step().unwrap();
     }
-    let b = s.bonds.records[0];
+    let b = s.state.bonds.records[0];
     assert!(b.twist_moment_n_m.abs() > 0.0 && b.bending_moment_n_m.norm() > 0.0);
     assert!(b.shear_force_n.norm() > 0.0 && b.normal_force_n != 0.0);
     let spec = Specimen {
@@ -97,8 +98,8 @@ fn a_loaded_bond_with_swapped_ends_gives_the_same_loads() {
             radius_m: 5e-3,
             height_m: 5e-3,
         },
-        particles: s.particles.clone(),
-        bonds: s.bonds.records.clone(),
+        particles: s.state.particles.clone(),
+        bonds: s.state.bonds.records.clone(),
         material,
         ice_fraction: 0.0,
         temperature_c: 20.0,

@@ -115,7 +115,7 @@ fn conduction_along_a_chain_matches_the_analytic_decay() {
     let mut net = ThermalNetwork::build(&s, fixed);
     let g = net.conductance_w_per_k[0];
     let m = MaterialParams::default();
-    let c = s.particles.mass_kg[1] * m.rock.heat_capacity_j_per_kg_k;
+    let c = s.state.particles.mass_kg[1] * m.rock.heat_capacity_j_per_kg_k;
     let d = g * (2.0 * r) * (2.0 * r) / c;
     let lambda = d * std::f64::consts::PI.powi(2) / (l * l);
     let dt = 0.1 * net.stable_time_step(&s);
@@ -126,7 +126,7 @@ fn conduction_along_a_chain_matches_the_analytic_decay() {
         net.step(&mut s, dt, 273.15, &ice);
     }
     let mid = n / 2;
-    let amp = s.particles.temperature_k[mid] - 273.15;
+    let amp = s.state.particles.temperature_k[mid] - 273.15;
     let expect = (-lambda * steps as f64 * dt).exp();
     assert!(
         (amp - expect).abs() / expect < 2e-3,

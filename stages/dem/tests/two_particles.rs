@@ -30,7 +30,7 @@ fn normal_collision_has_analytic_duration_and_unit_restitution() {
     let mut in_contact = 0u64;
     for _ in 0..10_000 {
         s.step().unwrap();
-        if s.contacts.normal_n.first().copied().unwrap_or(0.0) > 0.0 {
+        if s.state.contacts.normal_n.first().copied().unwrap_or(0.0) > 0.0 {
             in_contact += 1;
         }
     }
@@ -39,7 +39,7 @@ fn normal_collision_has_analytic_duration_and_unit_restitution() {
         (measured - tc).abs() / tc < 2e-3,
         "contact duration {measured:e} vs analytic {tc:e}"
     );
-    let v_after = s.particles.velocity_m_per_s[1].x;
+    let v_after = s.state.particles.velocity_m_per_s[1].x;
     assert!(
         (v_after - v0).abs() / v0 < 1e-3,
         "restitution {}",

@@ -3,7 +3,7 @@
 //! and the numbers of the run.
 
 use super::energy::ImpactEnergy;
-use super::BarCoupledSpecimen;
+use super::coupled::BarCoupledSpecimen;
 use crate::fractal::{box_counting_3d, crack_fit_sizes, FractalFit};
 use crate::fragments::{fragment_report, FragmentReport};
 use crate::particles::PairKind;
@@ -73,13 +73,20 @@ fn ones() -> [f64; 2] {
     [1.0; 2]
 }
 
+impl BarCoupledSpecimen {
+    /// Fragments, crack set and its fractal dimension, energy by mechanism.
+    pub fn finish(self) -> DemImpactOutcome {
+        outcome_of(self)
+    }
+}
+
 /// Build the outcome from a finished run.
-pub(super) fn finish(c: BarCoupledSpecimen) -> DemImpactOutcome {
+fn outcome_of(c: BarCoupledSpecimen) -> DemImpactOutcome {
     let s = &c.solver;
-    let p = &s.particles;
+    let p = &s.state.particles;
     let mut cracks = CrackCounts::default();
     let mut points: Vec<Vec3> = c.preexisting_crack_points.clone();
-    for cr in &s.cracks[c.start_cracks..] {
+    for cr in &s.state.cracks[c.start_cracks..] {
         if cr.status == BondStatus::BrokenTensile {
             cracks.tensile += 1;
         } else {
@@ -89,7 +96,7 @@ pub(super) fn finish(c: BarCoupledSpecimen) -> DemImpactOutcome {
         points.push(cr.position_m);
     }
     let mut notes = c.notes.clone();
-    let fragments = fragment_report(p, s.bond_records());
+    let fragments = fragment_report(p, s.state.bond_records());
     if let Some(f) = &fragments {
         notes.push(format!(
             "fragments: one DEM particle is {:.2} mm across at most, so no fragment is smaller: sizes below a \
@@ -132,8 +139,8 @@ pub(super) fn finish(c: BarCoupledSpecimen) -> DemImpactOutcome {
         }
         fit
     };
-    let end = s.energy();
-    let d1 = s.dissipation();
+    let end = s.state.energy();
+    let d1 = s.state.dissipation();
     let d0 = c.start_dissipation;
     let e0 = c.start_energy;
     let kin = |e: &crate::solver::EnergyReport| e.kinetic_j + e.rotational_j;
@@ -148,7 +155,7 @@ pub(super) fn finish(c: BarCoupledSpecimen) -> DemImpactOutcome {
         (kin(&e0), kin(&end)),
         (el(&e0), el(&end)),
     );
-    let m = &s.material;
+    let m = &s.state.material;
     let rate = c.peak_strain_rate_per_s;
     let rate_factors = if m.rate_acts() {
         [m.rate.rock_factor(rate), m.ice_bonds.rate_factor(rate)]
@@ -175,13 +182,13 @@ pub(super) fn finish(c: BarCoupledSpecimen) -> DemImpactOutcome {
     DemImpactOutcome {
         particles: p.len() as u64,
         intact_bonds_at_start: c.intact_at_start,
-        intact_bonds_at_end: s.bonds.intact() as u64,
+        intact_bonds_at_end: s.state.bonds.intact() as u64,
         cracks,
         fragments,
         crack_fractal,
         energy,
         peak_face_force_n: c.peak_force_n,
-        dem_time_step_s: s.dt_s,
+        dem_time_step_s: s.state.dt_s,
         substeps_per_bar_step: c.max_substeps_used,
         dem_steps: c.dem_steps,
         bar_steps: c.bar_steps,

@@ -4,8 +4,9 @@
 //! between platens and for frictional collisions.
 
 use super::bonds::BondRecord;
+use super::config::SolverConfig;
+use super::step::Solver;
 use super::walls::{Wall, WallShape};
-use super::{Solver, SolverConfig};
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;
@@ -74,8 +75,8 @@ fn platens(p: &ParticleSet) -> Vec<Wall> {
 
 /// Relative residual |input − stored − dissipated| / input.
 fn relative_residual(s: &Solver) -> f64 {
-    let d = s.dissipation();
-    d.residual_j(&s.energy()).abs() / d.input_j().abs().max(1e-300)
+    let d = s.state.dissipation();
+    d.residual_j(&s.state.energy()).abs() / d.input_j().abs().max(1e-300)
 }
 
 #[test]
@@ -91,9 +92,9 @@ fn bonded_block_crushed_by_platens_closes_the_energy_balance() {
     cfg.time_step_safety = 0.5;
     let mut s = Solver::new(p, bonds, walls, m, 0.0, cfg).unwrap();
     // Platens close at 2 × 0.2 m/s: about 2.3 % axial strain over the run.
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.2);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.2);
-    let n0 = s.bonds.intact();
+    s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.2);
+    s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.2);
+    let n0 = s.state.bonds.intact();
     let mut worst: f64 = 0.0;
     for k in 0..8000 {
         s.step().unwrap();
@@ -101,11 +102,11 @@ fn bonded_block_crushed_by_platens_closes_the_energy_balance() {
             worst = worst.max(relative_residual(&s));
         }
     }
-    let d = s.dissipation();
-    let e = s.energy();
-    let broken = n0 - s.bonds.intact();
+    let d = s.state.dissipation();
+    let e = s.state.energy();
+    let broken = n0 - s.state.bonds.intact();
     assert!(
-        broken > 20 && s.bonds.intact() > 0,
+        broken > 20 && s.state.bonds.intact() > 0,
         "{broken} of {n0} bonds broke"
     );
     assert!(d.wall_work_j > 0.0 && d.friction_j > 0.0 && d.damping_j() > 0.0);
@@ -157,17 +158,17 @@ fn oblique_frictional_collision_closes_the_energy_balance() {
         cfg,
     )
     .unwrap();
-    let e0 = s.energy().total_j();
+    let e0 = s.state.energy().total_j();
     let mut touched = false;
     for _ in 0..20_000 {
         s.step().unwrap();
-        touched |= s.contact_count() > 0;
+        touched |= s.state.contact_count() > 0;
     }
     assert!(
-        touched && s.contact_count() == 0,
+        touched && s.state.contact_count() == 0,
         "the spheres must meet and part"
     );
-    let d = s.dissipation();
+    let d = s.state.dissipation();
     assert_eq!(d.damping_j(), 0.0);
     assert!(d.friction_j > 0.05 * e0, "friction must dissipate: {d:?}");
     let res = relative_residual(&s);
@@ -214,7 +215,7 @@ fn damped_frictional_gas_closes_the_energy_balance() {
             worst = worst.max(relative_residual(&s));
         }
     }
-    let d = s.dissipation();
+    let d = s.state.dissipation();
     assert!(d.friction_j > 0.0 && d.damping_j() > 0.0, "{d:?}");
     eprintln!("gas: worst relative residual {worst:.3e}, {d:?}");
     assert!(worst < 2e-3, "worst relative residual {worst:.3e}: {d:?}");
@@ -242,7 +243,7 @@ fn dissipation_is_bit_identical_at_1_2_and_4_threads() {
                 for _ in 0..300 {
                     s.step().unwrap();
                 }
-                let d = s.dissipation();
+                let d = s.state.dissipation();
                 assert!(d.broken_bond_j > 0.0 && d.friction_j > 0.0);
                 [
                     d.friction_j,
@@ -274,8 +275,8 @@ fn resultant_forces_sum_to_the_platen_forces() {
         s.force().iter().all(|f| *f == Vec3::ZERO),
         "zero before the first step"
     );
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.2);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.2);
+    s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.2);
+    s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.2);
     for _ in 0..400 {
         s.step().unwrap();
     }
@@ -283,6 +284,7 @@ fn resultant_forces_sum_to_the_platen_forces() {
     let sum = f.iter().fold(Vec3::ZERO, |a, b| a + *b);
     let scale: f64 = f.iter().map(|v| v.norm()).sum();
     let walls = s
+        .state
         .walls
         .iter()
         .fold(Vec3::ZERO, |a, w| a + w.force_on_wall_n);
@@ -295,13 +297,13 @@ fn resultant_forces_sum_to_the_platen_forces() {
         "Σ F = {sum:?}, walls {walls:?}, Σ|F| = {scale:e}"
     );
     // One more undamped step: Δv = F·Δt/m with F the step's own force.
-    let v0 = s.particles.velocity_m_per_s.clone();
+    let v0 = s.state.particles.velocity_m_per_s.clone();
     s.step().unwrap();
     let f = s.force();
     for i in 0..f.len() {
-        let m = s.particles.mass_kg[i] * s.mass_factor[i];
-        let dv = s.particles.velocity_m_per_s[i] - v0[i];
-        let want = f[i] * (s.dt_s / m);
+        let m = s.state.particles.mass_kg[i] * s.state.mass_factor[i];
+        let dv = s.state.particles.velocity_m_per_s[i] - v0[i];
+        let want = f[i] * (s.state.dt_s / m);
         assert!(
             (dv - want).norm() <= 1e-12 * want.norm().max(1e-30) + 1e-18,
             "particle {i}"

@@ -71,7 +71,7 @@ impl BondRecord {
 /// kept compact (the products the force loop needs) for memory traffic:
 /// eight f64, one 64-byte cache line. The strengths are per pair type
 /// ([`BondStrength`], looked up by [`BondSet::kind`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[repr(align(64))]
 pub struct BondGeometry {
     /// R̄, m.
@@ -181,7 +181,7 @@ impl BondGeometry {
 }
 
 /// All bonds: records, derived geometry, per-step output.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct BondSet {
     /// Persistent state.
     pub records: Vec<BondRecord>,

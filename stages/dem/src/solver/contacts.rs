@@ -7,16 +7,17 @@
 //! F_s ← F_s − k_s·Δu_s, rotated into the current contact plane each step,
 //! and capped by Coulomb friction |F_s| ≤ μ·F_n.
 
-use super::pairs::SideOut;
 use super::par::Adjacency;
+use super::side_out::SideOut;
 use crate::material::PairTable;
 use crate::particles::{PairKind, ParticleSet};
 use crate::vec3::Vec3;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Force and torques one pair exerts: `force_n` on the second particle (its
 /// negative on the first), `torque_first`, `torque_second`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PairOut {
     /// Force on the second particle, N (the first gets −force).
     pub force_n: Vec3,
@@ -27,7 +28,7 @@ pub struct PairOut {
 }
 
 /// Contact state on the Verlet pairs.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct ContactSet {
     /// Pairs `[i, j]`, sorted (the Verlet list merged with the intact bonds).
     pub pairs: Vec<[u32; 2]>,

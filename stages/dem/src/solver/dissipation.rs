@@ -31,11 +31,11 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::EnergyReport;
+use super::energy::EnergyReport;
 
 /// Cumulative energy put into and dissipated by the assembly since the solver
 /// was built, J. All terms are sums in a fixed order (bit-identical at any
-/// thread count). Get it with [`super::Solver::dissipation`].
+/// thread count). Get it with `DemState::dissipation`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Dissipation {
     /// Mechanical energy (kinetic + rotational + all strain terms) when the solver was built, J.
@@ -43,7 +43,7 @@ pub struct Dissipation {
     /// Work done by the moving walls (platens) on the particles, J
     /// (−Σ F_{particles→wall}·v_wall·Δt; positive when the platens compress).
     pub wall_work_j: f64,
-    /// Energy booked by [`super::Solver::external_change`] (thermal growth,
+    /// Energy booked by `Solver::external_change` (thermal growth,
     /// thermal bond forces; the change of the stored energy it caused), J.
     pub external_j: f64,
     /// Energy dissipated by Coulomb sliding at contacts, J (incl. the shear
@@ -75,7 +75,7 @@ impl Dissipation {
     }
 
     /// Balance residual input − (stored + dissipated), J, for the stored
-    /// energy `stored` (from [`super::Solver::energy`]).
+    /// energy `stored` (from `DemState::energy`).
     pub fn residual_j(&self, stored: &EnergyReport) -> f64 {
         self.input_j() - stored.total_j() - self.dissipated_j()
     }

@@ -28,8 +28,6 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{stability, Solver};
-
 /// What selective mass scaling did.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct MassScaling {
@@ -118,46 +116,6 @@ pub fn report(mass_kg: &[f64], base: &[f64], factor: &[f64], gain: f64) -> MassS
     }
     rep.added_mass_fraction = if total > 0.0 { added / total } else { 0.0 };
     rep
-}
-
-/// Selective mass scaling kept at its target, at each neighbour rebuild of
-/// `s`: contacts and wall candidates found since the last rebuild can put a
-/// particle's own step below the target, so its inertial mass is raised to
-/// reach it again (factors only grow). Its velocities stay, as in PFC's density
-/// scaling, and the kinetic energy this adds is booked as an external
-/// change, so the energy balance stays closed.
-pub(super) fn relift(s: &mut Solver) {
-    let target = s.mass_target.0;
-    if target <= 0.0 {
-        return;
-    }
-    let own = stability::per_particle_critical_dt(s);
-    let p = &s.particles;
-    let mut added_j = 0.0;
-    let mut lifted = false;
-    for (i, &d) in own.iter().enumerate() {
-        // Below the target by more than the rounding of the last lift.
-        if d.is_finite() && d > 0.0 && d < target * (1.0 - 1e-12) {
-            let r = target / d;
-            let k = r * r;
-            let m = p.mass_kg[i] * s.mass_factor[i];
-            let e = 0.5 * m * p.velocity_m_per_s[i].norm2()
-                + 0.5 * p.inertia(i) * s.mass_factor[i] * p.angular_velocity_rad_per_s[i].norm2();
-            added_j += (k - 1.0) * e;
-            s.mass_factor[i] *= k;
-            lifted = true;
-        }
-    }
-    if lifted {
-        s.energy_budget_j += added_j;
-        s.dissipation.external_j += added_j;
-        s.mass_scaling = report(
-            &p.mass_kg,
-            &s.mass_target.1,
-            &s.mass_factor,
-            s.mass_scaling.gain,
-        );
-    }
 }
 
 /// The stage note for `m`, or None when nothing was scaled.

@@ -11,8 +11,8 @@ use crate::error::DemError;
 /// p = (1/3V)·Σ_c F_c·l_c, with F_c the pair force on the second particle and
 /// l_c the branch vector from first to second (bond tension counts negative).
 pub fn mean_stress_pa(s: &Solver, v_m3: f64) -> f64 {
-    let p = &s.particles;
-    let c = &s.contacts;
+    let p = &s.state.particles;
+    let c = &s.state.contacts;
     // The fused pair outputs hold contact plus bond force of each pair.
     let sum = det_sum(c.pairs.len(), |k| {
         let [i, j] = c.pairs[k];
@@ -30,8 +30,8 @@ pub fn unbalanced_force_ratio(s: &Solver) -> f64 {
     let f = s.force();
     let n = f.len().max(1) as f64;
     let res = det_sum(f.len(), |i| f[i].norm()) / n;
-    let c = &s.contacts;
-    let b = &s.bonds;
+    let c = &s.state.contacts;
+    let b = &s.state.bonds;
     let m = c.pairs.len() + b.records.len();
     if m == 0 {
         return 0.0;
@@ -71,7 +71,7 @@ pub fn relax(s: &mut Solver, ratio: f64, max_steps: u64) -> Result<u64, DemError
 /// positive, components [xx, yy, zz, xy, yz, zx], Pa. Uses the last step's
 /// contact and bond forces.
 pub fn particle_stress_pa(s: &Solver) -> Vec<[f64; 6]> {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let mut out = vec![[0.0; 6]; p.len()];
     let mut add = |i: usize, arm: crate::vec3::Vec3, f: crate::vec3::Vec3| {
         let v = crate::particles::sphere_volume(p.radius_m[i]);
@@ -84,12 +84,8 @@ pub fn particle_stress_pa(s: &Solver) -> Vec<[f64; 6]> {
         o[5] -= 0.5 * (arm.z * f.x + arm.x * f.z) / v;
     };
     // The fused pair outputs hold contact plus bond force of each pair.
-    let pairs = s
-        .contacts
-        .pairs
-        .iter()
-        .zip(&s.contacts.out)
-        .map(|(e, o)| (*e, o.force()));
+    let c = &s.state.contacts;
+    let pairs = c.pairs.iter().zip(&c.out).map(|(e, o)| (*e, o.force()));
     for ([i, j], f) in pairs {
         if f == crate::vec3::Vec3::ZERO {
             continue;
@@ -115,8 +111,8 @@ pub fn particle_stress_pa(s: &Solver) -> Vec<[f64; 6]> {
 /// Verlet list (gaps over the skin) are not counted, so ε should stay below
 /// skin / (R_i + R_j).
 pub fn affine_mean_stress_pa(s: &Solver, v_m3: f64, eps: f64) -> f64 {
-    let p = &s.particles;
-    let c = &s.contacts;
+    let p = &s.state.particles;
+    let c = &s.state.contacts;
     let sum = det_sum(c.pairs.len(), |k| {
         let [i, j] = c.pairs[k];
         let (i, j) = (i as usize, j as usize);
@@ -127,7 +123,7 @@ pub fn affine_mean_stress_pa(s: &Solver, v_m3: f64, eps: f64) -> f64 {
         }
         let kind = crate::particles::PairKind::of(p.phase[i], p.phase[j]);
         let kn = super::contacts::contact_normal_stiffness(
-            s.table.pairs[kind.index()].contact_modulus_pa,
+            s.state.table.pairs[kind.index()].contact_modulus_pa,
             p.radius_m[i],
             p.radius_m[j],
         ) * (1.0 + eps);

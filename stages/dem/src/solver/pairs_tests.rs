@@ -1,8 +1,18 @@
-//! The packet kernel against the scalar one, bit for bit (a child module of
-//! `pairs`, kept in its own file).
+//! The packet kernel against the scalar one, bit for bit, one pass at a
+//! time over every chunk.
 
-use super::*;
-use crate::solver::Solver;
+use super::bonds::{BondStatus, BondStrength};
+use super::pair_chunks::{split_chunks, Chunk, PairInput, PairState, PairStep};
+use super::pair_links::NO_BOND;
+use super::pair_scalar::chunk_body;
+use super::simd::{self, ChunkLive, Packet};
+use super::step::Solver;
+use super::test_scenes::bonded_lattice;
+use crate::particles::ParticleSet;
+use crate::vec3::Vec3;
+
+/// A kernel run on one chunk.
+type ChunkKernel<'k> = &'k dyn Fn(&ParticleSet, &PairInput, &mut Chunk, &mut ChunkLive) -> PairStep;
 
 /// What one pass over all chunks wrote, as bits, with the number of
 /// bonds that broke and the friction loss.
@@ -14,23 +24,24 @@ struct PassBits {
 
 /// Run every chunk of the solver's current state through `f`, on copies
 /// of the mutable state; return the bits of everything written.
-fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) -> PassBits {
-    let c = &s.contacts;
+fn run_all(s: &Solver, f: ChunkKernel) -> PassBits {
+    let (st, links) = (&s.state, &s.scratch.links);
+    let c = &st.contacts;
     let (mut out, mut shear, mut normal) = (c.out.clone(), c.shear_n.clone(), c.normal_n.clone());
-    let mut recs = s.bonds.records.clone();
-    let mut first = s.first.clone();
-    let mut live = vec![crate::solver::live::ChunkLive::default(); s.links.chunk_count()];
+    let mut recs = st.bonds.records.clone();
+    let mut first = st.first_side.clone();
+    let mut live = vec![ChunkLive::default(); links.chunk_count()];
     let inp = PairInput {
         pairs: &c.pairs,
         coefficients: c.coefficients(),
-        geometry: &s.bonds.geometry,
-        stiffness: &s.bonds.stiffness,
-        shear_fraction: s.bonds.shear_fraction,
-        bond_kind: &s.bonds.kind,
-        strength: BondStrength::of_table(&s.table),
-        links: &s.links,
-        beta: s.table.moment_contribution,
-        dt_s: s.dt_s,
+        geometry: &st.bonds.geometry,
+        stiffness: &st.bonds.stiffness,
+        shear_fraction: st.bonds.shear_fraction,
+        bond_kind: &st.bonds.kind,
+        strength: BondStrength::of_table(&st.table),
+        links,
+        beta: st.table.moment_contribution,
+        dt_s: st.dt_s,
         prefetch: true,
         reference: None,
         reach_m: 0.0,
@@ -41,12 +52,11 @@ fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) 
         shear: &mut shear,
         normal: &mut normal,
         records: &mut recs,
-        live: &mut live,
     };
     let mut bits = Vec::new();
     let (mut broken, mut friction_j) = (0, 0.0);
-    for mut ch in split_chunks(&s.links, st) {
-        let st = f(&s.particles, &inp, &mut ch);
+    for (mut ch, live) in split_chunks(links, st).into_iter().zip(&mut live) {
+        let st = f(&s.state.particles, &inp, &mut ch, live);
         bits.push(st.friction_j.to_bits());
         bits.push(st.broken_bond_j.to_bits());
         bits.extend(st.broken.iter().map(|&b| b as u64));
@@ -81,16 +91,15 @@ fn run_all(s: &Solver, f: fn(&ParticleSet, &PairInput, &mut Chunk) -> PairStep) 
 
 #[test]
 fn packet_and_scalar_kernels_give_the_same_bits() {
-    if !std::arch::is_x86_feature_detected!("avx2") {
-        eprintln!("no AVX2 on this CPU: only the generic path exists");
+    let Some(avx2) = Packet::avx2() else {
+        eprintln!("no AVX2 on this CPU: only the scalar kernel exists");
         return;
-    }
+    };
     // The AVX-512 build is compared too where the CPU has it.
-    let wide = std::arch::is_x86_feature_detected!("avx512f")
-        && std::arch::is_x86_feature_detected!("avx512vl");
+    let wide = Packet::avx512();
     // Touching along x and y, 0.03 mm apart (bonded, open) along z.
-    let mut s = crate::solver::test_scenes::bonded_lattice(14, 1.95e-3, 4e-5, 2.0, 7);
-    assert!(s.links.chunk_particle.len() > 3, "several chunks");
+    let mut s = bonded_lattice(14, 1.95e-3, 4e-5, 2.0, 7);
+    assert!(s.scratch.links.chunk_particle.len() > 3, "several chunks");
     // Compare one pass of both kernels at several points of a run in
     // which bonds break, contacts slide and bonded pairs open.
     let (mut broken, mut sliding, mut open_bonds, mut skipped) = (0, 0, 0, 0);
@@ -100,12 +109,11 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
         }
         // The scalar kernel reads the stored geometry, the packet kernel
         // derives it from [R̄, k̄_n]: this compares those too.
-        let generic = run_all(&s, chunk_body);
-        let packet = run_all(&s, |p, i, c| unsafe { run_chunk_avx2(p, i, c) });
+        let generic = run_all(&s, &|p, i, c, _| chunk_body(p, i, c));
+        let packet = run_all(&s, &|p, i, c, l| simd::pair_chunk(avx2, p, i, c, l));
         assert!(generic.bits == packet.bits, "the kernels differ");
-        if wide {
-            // SAFETY: the CPU has AVX2, AVX-512F and AVX-512VL (checked above).
-            let packet512 = run_all(&s, |p, i, c| unsafe { run_chunk_avx512(p, i, c) });
+        if let Some(avx512) = wide {
+            let packet512 = run_all(&s, &|p, i, c, l| simd::pair_chunk(avx512, p, i, c, l));
             assert!(
                 generic.bits == packet512.bits,
                 "the AVX-512 build of the packet kernel differs"
@@ -116,25 +124,26 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
         broken += generic.broken;
         sliding += (generic.friction_j > 0.0) as usize;
         open_bonds += s
+            .state
             .bonds
             .records
             .iter()
             .filter(|r| r.status == BondStatus::Intact)
             .filter(|r| {
                 let [i, j] = r.ends.map(|e| e as usize);
-                let p = &s.particles;
+                let p = &s.state.particles;
                 (p.position_m[j] - p.position_m[i]).norm() > p.radius_m[i] + p.radius_m[j]
             })
             .count();
         // Pairs the packet kernel skips: apart, no intact bond, nothing held.
-        let c = &s.contacts;
+        let c = &s.state.contacts;
         skipped += (0..c.pairs.len())
             .filter(|&k| {
                 let [i, j] = c.pairs[k].map(|e| e as usize);
-                let p = &s.particles;
-                let b = s.links.bond_of[k];
+                let p = &s.state.particles;
+                let b = s.scratch.links.bond_of[k];
                 let intact =
-                    b != NO_BOND && s.bonds.records[b as usize].status == BondStatus::Intact;
+                    b != NO_BOND && s.state.bonds.records[b as usize].status == BondStatus::Intact;
                 let apart =
                     (p.position_m[j] - p.position_m[i]).norm() > p.radius_m[i] + p.radius_m[j];
                 apart && !intact && c.normal_n[k] == 0.0 && c.shear_n[k] == Vec3::ZERO
@@ -142,7 +151,8 @@ fn packet_and_scalar_kernels_give_the_same_bits() {
             .count();
     }
     eprintln!(
-        "compared passes (AVX-512 build too: {wide}): {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs, {skipped} skipped pairs"
+        "compared passes (AVX-512 build too: {}): {broken} bonds broke, {sliding} with friction loss, {open_bonds} open bonded pairs, {skipped} skipped pairs",
+        wide.is_some()
     );
     assert!(
         broken > 0 && sliding > 0 && open_bonds > 0 && skipped > 0,

@@ -2,6 +2,7 @@
 //! so that a sum has the same bits at any thread count.
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Chunk length of every deterministic reduction (independent of thread count).
 pub const CHUNK: usize = 2048;
@@ -36,7 +37,7 @@ pub fn det_max<F: Fn(usize) -> f64 + Sync>(n: usize, f: F) -> f64 {
 
 /// Compressed adjacency: for each particle, the pairs it belongs to, in pair order.
 /// Entry `e` encodes pair `e >> 1` and side `e & 1` (0 = first particle, 1 = second).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Adjacency {
     /// `start[i]..start[i+1]` indexes `entries` for particle `i`.
     pub start: Vec<u32>,

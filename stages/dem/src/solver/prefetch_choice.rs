@@ -1,14 +1,14 @@
-//! The integrate pass's prefetch, chosen by timing it on the machine at hand.
+//! The integrate pass's prefetch, chosen by timing it on the CPU at hand.
 //!
-//! The second-side prefetch of the integrate pass ([`super::prefetch`]) made
-//! that pass 26–35 % faster on the machines of sessions 6–16 and 15–21 %
-//! slower on session 17's Zen 5, whose hardware prefetcher follows the
-//! gather alone (`docs/dem-speed.md`, "Session 17"). A prefetch is a hint and
-//! never changes a bit, so the solver may pick it by measurement without
-//! touching determinism: after [`WARM_STEPS`] steps it alternates the pass
-//! with and without the hint for [`TRIAL_STEPS`] steps each and keeps the
-//! setting whose median pass time is lower. Only the speed depends on the
-//! machine; the state is the same either way.
+//! The second-side prefetch of the integrate pass (`simd::prefetch`) made
+//! that pass 26–35 % faster on some CPUs and 15–21 % slower on a Zen 5,
+//! whose hardware prefetcher follows the gather by itself
+//! (`docs/dem-speed.md`). A prefetch is a hint and never changes a bit, so
+//! the solver may pick it by measurement without touching determinism:
+//! after [`WARM_STEPS`] steps it alternates the pass with and without the
+//! hint for [`TRIAL_STEPS`] steps each and keeps the setting whose median
+//! pass time is lower. Only the speed depends on the CPU; the state is the
+//! same either way (`kernel_tests.rs`).
 
 /// Steps before the trial (first touches of fresh buffers, a cold cache).
 pub const WARM_STEPS: u32 = 8;
@@ -62,7 +62,7 @@ impl PrefetchChoice {
 
     /// A choice made beforehand, no trial (tests).
     #[cfg(test)]
-    pub fn fixed(on: bool) -> Self {
+    pub(crate) fn fixed(on: bool) -> Self {
         PrefetchChoice {
             chosen: Some(on),
             ..Default::default()
@@ -103,38 +103,14 @@ mod tests {
 
     #[test]
     fn keeps_the_faster_setting_despite_outliers() {
-        // The hint 20 % slower (session 17's Zen 5), then 30 % faster
-        // (the earlier machines); an interrupted pass every 5th does not
+        // The hint 20 % slower (as on a Zen 5), then 30 % faster (as on
+        // the CPUs where it helps); an interrupted pass every 5th does not
         // swing the median.
         assert_eq!(trial(1.2e-3, 1.0e-3, 5).chosen(), Some(false));
         assert_eq!(trial(0.7e-3, 1.0e-3, 5).chosen(), Some(true));
-        // A tie keeps the hint (the setting of the earlier machines).
+        // A tie keeps the hint (the setting that helps where the data
+        // does not fit the caches).
         assert_eq!(trial(1.0e-3, 1.0e-3, 7).chosen(), Some(true));
-    }
-
-    /// The hint never changes a bit: a solver large enough to prefetch ends
-    /// in the same state with the trial, with the hint always on and with
-    /// it always off, through the trial and past it.
-    #[test]
-    fn the_choice_never_changes_the_state() {
-        let steps = WARM_STEPS + 2 * TRIAL_STEPS + 10;
-        let run = |fixed: Option<bool>| {
-            let mut s = crate::solver::test_scenes::bonded_lattice(35, 1.95e-3, 4e-5, 2.0, 3);
-            assert!(s.particles.len() >= super::super::prefetch::PREFETCH_MIN_PARTICLES);
-            if let Some(on) = fixed {
-                s.integrate_prefetch = PrefetchChoice::fixed(on);
-            }
-            for _ in 0..steps {
-                s.step().unwrap();
-            }
-            (s.state_words(), s.integrate_prefetch())
-        };
-        let (timed, choice) = run(None);
-        assert!(choice.is_some(), "the trial ended within {steps} steps");
-        let (on, _) = run(Some(true));
-        let (off, _) = run(Some(false));
-        assert!(timed == on, "the timed choice changed the state");
-        assert!(on == off, "the hint changed the state");
     }
 
     #[test]

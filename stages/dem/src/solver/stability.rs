@@ -12,15 +12,16 @@
 //! For two equal masses on one normal spring k (k_s = 0) this is √(2m/k) = 2/ω,
 //! the exact stability limit of the central-difference scheme.
 
+use super::config::SolverConfig;
 use super::contacts::contact_normal_stiffness;
-use super::integrate::IntegrateFlags;
-use super::Solver;
+use super::leapfrog::IntegrateFlags;
+use super::state::DemState;
 use crate::error::{DemError, InstabilityCause};
 use crate::particles::PairKind;
 use rayon::prelude::*;
 
 /// The critical time step of the current contacts, bonds and walls, s.
-pub fn critical_time_step(s: &Solver) -> f64 {
+pub fn critical_time_step(s: &DemState) -> f64 {
     let dt = per_particle_critical_dt(s)
         .into_par_iter()
         .with_min_len(512)
@@ -34,7 +35,7 @@ pub fn critical_time_step(s: &Solver) -> f64 {
 
 /// Each particle's own critical time step min(√(2·m_i/k_t), √(2·I_i/k_r)), s
 /// (see the module doc; infinite for a particle with no stiffness at all).
-pub fn per_particle_critical_dt(s: &Solver) -> Vec<f64> {
+pub fn per_particle_critical_dt(s: &DemState) -> Vec<f64> {
     let p = &s.particles;
     let n = p.len();
     let mut wall_k = vec![0.0; n];
@@ -98,7 +99,7 @@ pub fn per_particle_critical_dt(s: &Solver) -> Vec<f64> {
 }
 
 /// Run-time checks after a step.
-pub fn check(s: &Solver, flags: IntegrateFlags) -> Result<(), DemError> {
+pub fn check(s: &DemState, config: &SolverConfig, flags: IntegrateFlags) -> Result<(), DemError> {
     if flags.not_finite {
         return Err(DemError::Unstable {
             cause: InstabilityCause::NotFinite,
@@ -114,14 +115,14 @@ pub fn check(s: &Solver, flags: IntegrateFlags) -> Result<(), DemError> {
             parameter: "time_step_safety".into(),
             message: format!(
                 "a particle left the domain box {:?}..{:?} m (an unstable step or an unconfined specimen)",
-                s.config.domain.0, s.config.domain.1
+                config.domain.0, config.domain.1
             ),
         });
     }
-    let every = s.config.energy_check_interval;
+    let every = config.energy_check_interval;
     if every > 0 && s.step.is_multiple_of(every) {
         let e = s.energy().total_j();
-        let limit = s.energy_budget_j.abs() * (1.0 + s.config.energy_tolerance) + 1e-12;
+        let limit = s.energy_budget_j.abs() * (1.0 + config.energy_tolerance) + 1e-12;
         if !e.is_finite() || e > limit {
             return Err(DemError::Unstable {
                 cause: InstabilityCause::EnergyBlowUp,
@@ -130,7 +131,7 @@ pub fn check(s: &Solver, flags: IntegrateFlags) -> Result<(), DemError> {
                 message: format!(
                     "mechanical energy {e:.4e} J exceeds the energy put in, {:.4e} J, by more than {:.0} %",
                     s.energy_budget_j,
-                    100.0 * s.config.energy_tolerance
+                    100.0 * config.energy_tolerance
                 ),
             });
         }

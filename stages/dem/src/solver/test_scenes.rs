@@ -1,8 +1,9 @@
 //! Scenes the solver's tests share.
 
 use super::bonds::BondRecord;
+use super::config::SolverConfig;
+use super::step::Solver;
 use super::test_rng::Lcg;
-use super::{Solver, SolverConfig};
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;

@@ -78,8 +78,8 @@ impl ThermalNetwork {
     /// Build from the solver's intact bonds and touching, unbonded contacts.
     /// `fixed` marks the boundary particles.
     pub fn build(s: &Solver, fixed: Vec<bool>) -> Self {
-        let p = &s.particles;
-        let m = &s.material;
+        let p = &s.state.particles;
+        let m = &s.state.material;
         let k_of = |ph: Phase, f: f64| match ph {
             Phase::Rock => m.rock.conductivity_w_per_m_k,
             Phase::Water => {
@@ -87,14 +87,15 @@ impl ThermalNetwork {
             }
         };
         let mut pipes: Vec<[u32; 2]> = s
+            .state
             .bonds
             .records
             .iter()
             .filter(|r| r.status == super::bonds::BondStatus::Intact)
             .map(|r| r.ends)
             .collect();
-        for (k, pair) in s.contacts.pairs.iter().enumerate() {
-            if s.contacts.normal_n[k] > 0.0 && !s.bonds.is_bonded(*pair) {
+        for (k, pair) in s.state.contacts.pairs.iter().enumerate() {
+            if s.state.contacts.normal_n[k] > 0.0 && !s.state.bonds.is_bonded(*pair) {
                 pipes.push(*pair);
             }
         }
@@ -105,10 +106,10 @@ impl ThermalNetwork {
             .map(|&[i, j]| {
                 let (i, j) = (i as usize, j as usize);
                 let kind = PairKind::of(p.phase[i], p.phase[j]);
-                let lam = s.table.pairs[kind.index()].radius_multiplier;
+                let lam = s.state.table.pairs[kind.index()].radius_multiplier;
                 let rb = lam * p.radius_m[i].min(p.radius_m[j]);
                 let area = std::f64::consts::PI * rb * rb;
-                let f = s.ice_fraction();
+                let f = s.state.ice_fraction();
                 area / (p.radius_m[i] / k_of(p.phase[i], f) + p.radius_m[j] / k_of(p.phase[j], f))
             })
             .collect();
@@ -123,8 +124,8 @@ impl ThermalNetwork {
 
     /// Heat capacity of particle `i` at temperature `t_k`, J/K.
     pub fn capacity(s: &Solver, i: usize, t_k: f64, ice: &IceCurve) -> f64 {
-        let p = &s.particles;
-        let m = &s.material;
+        let p = &s.state.particles;
+        let m = &s.state.material;
         match p.phase[i] {
             Phase::Rock => p.mass_kg[i] * m.rock.heat_capacity_j_per_kg_k,
             Phase::Water => {
@@ -140,7 +141,7 @@ impl ThermalNetwork {
 
     /// Largest stable explicit step, s: min_i C_i/Σ_j G_ij (capacities without latent heat, the smallest).
     pub fn stable_time_step(&self, s: &Solver) -> f64 {
-        (0..s.particles.len())
+        (0..s.state.particles.len())
             .filter(|&i| !self.fixed[i])
             .map(|i| {
                 let gsum: f64 = self
@@ -149,9 +150,9 @@ impl ThermalNetwork {
                     .iter()
                     .map(|&e| self.conductance_w_per_k[(e >> 1) as usize])
                     .sum();
-                let m = &s.material;
-                let c = s.particles.mass_kg[i]
-                    * match s.particles.phase[i] {
+                let m = &s.state.material;
+                let c = s.state.particles.mass_kg[i]
+                    * match s.state.particles.phase[i] {
                         Phase::Rock => m.rock.heat_capacity_j_per_kg_k,
                         Phase::Water => m
                             .water
@@ -171,7 +172,7 @@ impl ThermalNetwork {
     pub fn step(&mut self, s: &mut Solver, dt_s: f64, fixed_t_k: f64, ice: &IceCurve) {
         let t0 = std::time::Instant::now();
         {
-            let temp = &s.particles.temperature_k;
+            let temp = &s.state.particles.temperature_k;
             let pairs = &self.pairs;
             let g = &self.conductance_w_per_k;
             self.heat
@@ -183,13 +184,14 @@ impl ThermalNetwork {
                     *q = g[k] * (temp[j as usize] - temp[i as usize]);
                 });
         }
-        let cap: Vec<f64> = (0..s.particles.len())
-            .map(|i| Self::capacity(s, i, s.particles.temperature_k[i], ice))
+        let cap: Vec<f64> = (0..s.state.particles.len())
+            .map(|i| Self::capacity(s, i, s.state.particles.temperature_k[i], ice))
             .collect();
         let adj = &self.adjacency;
         let heat = &self.heat;
         let fixed = &self.fixed;
-        s.particles
+        s.state
+            .particles
             .temperature_k
             .par_iter_mut()
             .enumerate()
@@ -206,7 +208,7 @@ impl ThermalNetwork {
                 }
                 *t += dt_s * q / cap[i];
             });
-        s.times.thermal_s += t0.elapsed().as_secs_f64();
+        s.scratch.times.thermal_s += t0.elapsed().as_secs_f64();
     }
 }
 
@@ -220,15 +222,21 @@ impl ThermalNetwork {
 pub fn grow(s: &mut Solver, delta_r_m: &[f64]) {
     let t0 = std::time::Instant::now();
     s.external_change(|s| {
-        for (r, d) in s.particles.radius_m.iter_mut().zip(delta_r_m) {
+        for (r, d) in s.state.particles.radius_m.iter_mut().zip(delta_r_m) {
             *r += d;
         }
-        for (rec, g) in s.bonds.records.iter_mut().zip(&s.bonds.geometry) {
+        for (rec, g) in s
+            .state
+            .bonds
+            .records
+            .iter_mut()
+            .zip(&s.state.bonds.geometry)
+        {
             if rec.status == super::bonds::BondStatus::Intact {
                 let (i, j) = (rec.ends[0] as usize, rec.ends[1] as usize);
                 rec.normal_force_n -= g.kn_area * (delta_r_m[i] + delta_r_m[j]);
             }
         }
     });
-    s.times.thermal_s += t0.elapsed().as_secs_f64();
+    s.scratch.times.thermal_s += t0.elapsed().as_secs_f64();
 }

@@ -31,7 +31,7 @@ pub enum WallShape {
 }
 
 /// One wall.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
     /// Shape and position.
     pub shape: WallShape,

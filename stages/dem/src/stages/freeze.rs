@@ -31,7 +31,7 @@ use crate::error::{check_range, DemError, ParamError};
 use crate::ice::{BondState, IceMechanics, Mechanisms};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
-use crate::particles::Phase;
+use crate::particles::{Phase, ZERO_C_K};
 use crate::solver::bonds::BondStatus;
 use crate::solver::measure::relax;
 use crate::solver::thermal::grow;
@@ -39,14 +39,12 @@ use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{Solver, SolverConfig};
 use crate::specimen::Specimen;
 use crate::stages::frost;
-use crate::stages::transient::transient;
 pub use crate::stages::transient::TransientReport;
+use crate::stages::transient::{transient, Programme};
 use crate::vec3::Vec3;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-/// Kelvin at 0 °C.
-pub const ZERO_C_K: f64 = 273.15;
 /// Volume growth of water on freezing (ρ_w/ρ_ice − 1 = 999.8/916.7 − 1).
 pub const ICE_VOLUME_EXPANSION: f64 = 0.0907;
 /// Default increments per path segment.
@@ -376,9 +374,9 @@ pub struct FrozenSpecimen {
 /// from the geometry, not from the last step's contact forces, so the value
 /// is defined before the first step too.
 fn lens_volume(s: &Solver) -> f64 {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let mut v = 0.0;
-    for pair in &s.contacts.pairs {
+    for pair in &s.state.contacts.pairs {
         let (i, j) = (pair[0] as usize, pair[1] as usize);
         let d = p.radius_m[i] + p.radius_m[j] - (p.position_m[j] - p.position_m[i]).norm();
         if d > 0.0 {
@@ -391,7 +389,7 @@ fn lens_volume(s: &Solver) -> f64 {
 
 /// Outer radius and height gauges (mean ρ of the outer shell, mean z of top minus bottom layers).
 fn gauges(s: &Solver, r_cyl: f64) -> (f64, f64) {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let rmax = p.radius_m.iter().cloned().fold(0.0, f64::max);
     let (mut sr, mut nr) = (0.0, 0.0f64);
     let zs: Vec<f64> = p.position_m.iter().map(|x| x.z).collect();
@@ -493,7 +491,18 @@ pub fn freeze(
     let transient = match params.mode {
         ThermalMode::Uniform => None,
         ThermalMode::Transient => {
-            let tr = transient(params, &mut s, spec.cylinder.radius_m, obs);
+            let programme = Programme {
+                start_c: params.start_temperature_c,
+                path: params
+                    .path
+                    .iter()
+                    .map(|p| (p.temperature_c, p.ice_fraction))
+                    .collect(),
+                cooling_rate_c_per_min: params.cooling_rate_c_per_min,
+                hold_h: params.hold_h,
+                uniform_threshold_c: params.uniform_threshold_c,
+            };
+            let tr = transient(&programme, &mut s, spec.cylinder.radius_m, obs);
             notes.push(match tr.time_to_uniform_s {
                 Some(t) => format!("transient: centre-surface difference at most {:.2} °C, below {} °C {:.0} s after the ramp; the uniform field used for the mechanics is justified", tr.max_difference_c, params.uniform_threshold_c, t),
                 None => format!("transient: the field was NOT uniform within {} h of hold; the uniform mechanics that follows is an approximation", params.hold_h),
@@ -505,13 +514,13 @@ pub fn freeze(
     let water_v0: f64 = water_volume(&s);
     let lens0 = lens_volume(&s);
     let mut t_prev = params.start_temperature_c;
-    let mut f_prev = s.ice_fraction();
+    let mut f_prev = s.state.ice_fraction();
     let mut reports = Vec::new();
     let saturation = spec.saturation;
     let surface = frost::at_free_surface(&s, spec.cylinder.radius_m);
     for (k, pt) in params.path.iter().enumerate() {
-        let cursor = s.cracks.len();
-        let step0 = s.step;
+        let cursor = s.state.cracks.len();
+        let step0 = s.state.step;
         let n_inc = params.increments;
         let (mut asked, mut taken) = (0.0, 0.0);
         let mut formed = [0u64; 2];
@@ -535,9 +544,9 @@ pub fn freeze(
             s.set_bond_state(BondState {
                 ice_fraction: f_new,
                 temperature_c: t_new,
-                ..s.bond_state
+                ..s.state.bond_state
             });
-            for t in s.particles.temperature_k.iter_mut() {
+            for t in s.state.particles.temperature_k.iter_mut() {
                 *t = t_new + ZERO_C_K;
             }
             // The growth of the increment goes on in parts, each followed by
@@ -554,11 +563,11 @@ pub fn freeze(
                     _ => Vec::new(),
                 };
                 let share = 1.0 / parts as f64;
-                let dr: Vec<f64> = (0..s.particles.len())
+                let dr: Vec<f64> = (0..s.state.particles.len())
                     .map(|i| {
-                        let r0 = s.particles.reference_radius_m[i];
+                        let r0 = s.state.particles.reference_radius_m[i];
                         share
-                            * match s.particles.phase[i] {
+                            * match s.state.particles.phase[i] {
                                 Phase::Rock => m.rock.expansion_per_k * r0 * dt_c,
                                 Phase::Water => {
                                     let thermal = alpha_w * r0 * dt_c;
@@ -592,8 +601,8 @@ pub fn freeze(
                 let new = frost::ice_bonds(&s, params.ice_bond_gap_fraction);
                 for b in &new {
                     let (i, j) = (b.ends[0] as usize, b.ends[1] as usize);
-                    let both_water = s.particles.phase[i] == Phase::Water
-                        && s.particles.phase[j] == Phase::Water;
+                    let both_water = s.state.particles.phase[i] == Phase::Water
+                        && s.state.particles.phase[j] == Phase::Water;
                     formed[both_water as usize] += 1;
                 }
                 s.add_bonds(new)?;
@@ -602,7 +611,7 @@ pub fn freeze(
                 "dem.freeze",
                 (k as u64) * n_inc + inc,
                 Some(params.path.len() as u64 * n_inc),
-                s.time_s,
+                s.state.time_s,
             );
         }
         t_prev = pt.temperature_c;
@@ -619,7 +628,7 @@ pub fn freeze(
         );
         obs.sample(
             "dem.freeze",
-            s.time_s,
+            s.state.time_s,
             &[
                 ("temperature_c", rep.temperature_c),
                 ("max_contact_force_n", rep.max_contact_force_n),
@@ -636,7 +645,7 @@ pub fn freeze(
         }
     }
     crate::observer::offer_snapshot(obs, "dem.freeze", &s);
-    obs.phase_times("dem.freeze", &s.times);
+    obs.phase_times("dem.freeze", &s.times());
     if lens0 == 0.0 {
         notes.push("no touching contacts at the start: contact volume change undefined".into());
     }
@@ -650,16 +659,16 @@ pub fn freeze(
         }
     }
     let mut out = spec.clone();
-    for v in s.particles.velocity_m_per_s.iter_mut() {
+    for v in s.state.particles.velocity_m_per_s.iter_mut() {
         *v = crate::vec3::Vec3::ZERO;
     }
-    for w in s.particles.angular_velocity_rad_per_s.iter_mut() {
+    for w in s.state.particles.angular_velocity_rad_per_s.iter_mut() {
         *w = crate::vec3::Vec3::ZERO;
     }
-    out.particles = s.particles.clone();
-    out.bonds = s.bond_records().to_vec();
-    out.ice_fraction = s.ice_fraction();
-    out.temperature_c = s.bond_state.temperature_c;
+    out.particles = s.state.particles.clone();
+    out.bonds = s.state.bond_records().to_vec();
+    out.ice_fraction = s.state.ice_fraction();
+    out.temperature_c = s.state.bond_state.temperature_c;
     out.material = material.clone();
     Ok(FrozenSpecimen {
         specimen: out,
@@ -720,7 +729,7 @@ fn step_report(
     let (r0_gauge, h0_gauge, r_cyl) = gauges0;
     let (water_v0, lens0) = volumes;
     let (mut fmax, mut fsum, mut nc) = (0.0f64, 0.0, 0u64);
-    for f in &s.contacts.normal_n {
+    for f in &s.state.contacts.normal_n {
         if *f > 0.0 {
             fmax = fmax.max(*f);
             fsum += f;
@@ -729,7 +738,7 @@ fn step_report(
     }
     let (mut bt, mut bs) = (0, 0);
     let mut by_kind = [0u64; 3];
-    for c in &s.cracks[cursor..] {
+    for c in &s.state.cracks[cursor..] {
         if c.status == BondStatus::BrokenTensile {
             bt += 1
         } else {
@@ -737,26 +746,26 @@ fn step_report(
         }
         by_kind[c.kind.index()] += 1;
     }
-    let max_tension = s
-        .bonds
+    let bonds = &s.state.bonds;
+    let max_tension = bonds
         .records
         .iter()
-        .zip(&s.bonds.geometry)
+        .zip(&bonds.geometry)
         .filter(|(r, _)| r.status == BondStatus::Intact)
         .map(|(r, g)| r.normal_force_n * g.inv_area)
         .fold(0.0, f64::max);
     let mut intact = [0u64; 2];
-    for (r, k) in s.bonds.records.iter().zip(&s.bonds.kind) {
+    for (r, k) in s.state.bonds.records.iter().zip(&s.state.bonds.kind) {
         if r.status == BondStatus::Intact && *k > 0 {
             intact[*k as usize - 1] += 1;
         }
     }
     let (rg, hg) = gauges(s, r_cyl);
     let lens = lens_volume(s);
-    let m = &s.material;
-    let st = &s.bond_state;
+    let m = &s.state.material;
+    let st = &s.state.bond_state;
     let physical = m.ice_mechanics == IceMechanics::Physical;
-    let rr = &s.table.pairs[0];
+    let rr = &s.state.table.pairs[0];
     FreezeStepReport {
         temperature_c: pt.temperature_c,
         ice_fraction: pt.ice_fraction,
@@ -777,7 +786,7 @@ fn step_report(
             0.0
         },
         max_bond_tension_pa: max_tension,
-        steps: s.step - step0,
+        steps: s.state.step - step0,
         bonds_broken_by_kind: by_kind,
         ice_bonds_formed: formed,
         ice_bonds_intact: intact,
@@ -801,7 +810,7 @@ fn step_report(
 }
 
 fn water_volume(s: &Solver) -> f64 {
-    let p = &s.particles;
+    let p = &s.state.particles;
     (0..p.len())
         .filter(|&i| p.phase[i] == Phase::Water)
         .map(|i| crate::particles::sphere_volume(p.radius_m[i]))

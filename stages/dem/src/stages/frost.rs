@@ -48,9 +48,9 @@ impl Growth {
 /// freezes escapes through the open pores (ice extrudes from a freezing
 /// face) instead of pushing on the skeleton, so they do not grow by it.
 pub fn at_free_surface(s: &Solver, cylinder_radius_m: f64) -> Vec<bool> {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let d = 2.0 * p.radius_m.iter().cloned().fold(0.0, f64::max);
-    let (lo, hi) = crate::specimen::body_extent_m(p, s.bond_records());
+    let (lo, hi) = crate::specimen::body_extent_m(p, s.state.bond_records());
     (0..p.len())
         .map(|i| {
             let x = p.position_m[i];
@@ -68,12 +68,12 @@ pub fn at_free_surface(s: &Solver, cylinder_radius_m: f64) -> Vec<bool> {
 /// (Love–Weber average, compression positive) has reached `limit`.
 pub fn blocked(s: &Solver, surface: &[bool], limit_pa: Option<f64>) -> Vec<bool> {
     let stress = limit_pa.map(|_| particle_stress_pa(s));
-    (0..s.particles.len())
+    (0..s.state.particles.len())
         .map(|i| {
             surface.get(i).copied().unwrap_or(false)
                 || match (&stress, limit_pa) {
                     (Some(st), Some(limit)) => {
-                        s.particles.phase[i] == Phase::Water
+                        s.state.particles.phase[i] == Phase::Water
                             && (st[i][0] + st[i][1] + st[i][2]) / 3.0 >= limit
                     }
                     _ => false,
@@ -84,7 +84,7 @@ pub fn blocked(s: &Solver, surface: &[bool], limit_pa: Option<f64>) -> Vec<bool>
 
 /// Volume of growth asked for and taken in one increment, m³.
 pub fn asked_and_taken(s: &Solver, g: &Growth, blocked: &[bool]) -> (f64, f64) {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let (mut asked, mut taken) = (0.0, 0.0);
     for i in 0..p.len() {
         if p.phase[i] != Phase::Water {
@@ -103,8 +103,8 @@ pub fn asked_and_taken(s: &Solver, g: &Growth, blocked: &[bool]) -> (f64, f64) {
 /// most `gap_fraction` × the mean radius and which has no bond record (an
 /// intact one, or one that broke: a crack in the ice stays a crack).
 pub fn ice_bonds(s: &Solver, gap_fraction: f64) -> Vec<BondRecord> {
-    let records = &s.bonds.records;
-    close_pairs(&s.particles, gap_fraction, PairKind::has_water)
+    let records = &s.state.bonds.records;
+    close_pairs(&s.state.particles, gap_fraction, PairKind::has_water)
         .into_iter()
         .filter(|pair| records.binary_search_by_key(pair, |r| r.ends).is_err())
         .map(|[i, j]| BondRecord::new(i, j))

@@ -150,16 +150,16 @@ pub fn pack(
     let steps_exp = params.expansion_steps;
     for k in 0..steps_exp {
         let f = shrink0 + (grow_to - shrink0) * ((k + 1) as f64 / steps_exp as f64);
-        for (r, r1) in s.particles.radius_m.iter_mut().zip(&final_r) {
+        for (r, r1) in s.state.particles.radius_m.iter_mut().zip(&final_r) {
             *r = r1 * f;
         }
-        s.refresh_contact_coefficients();
+        s.state.refresh_contact_coefficients();
         s.step()?;
         if k % 200 == 0 {
-            obs.progress("dem.pack", k, Some(steps_exp), s.time_s);
+            obs.progress("dem.pack", k, Some(steps_exp), s.state.time_s);
         }
     }
-    let steps_after_expansion = s.step;
+    let steps_after_expansion = s.state.step;
     let servo = servo(&mut s, params, cyl)?;
     let p_now = servo.mean_pa;
     let radius_factor = grow_to * servo.radius_factor;
@@ -174,7 +174,7 @@ pub fn pack(
         100.0 * servo.drift,
         steps_after_expansion,
         EXPANSION_SOLID_FRACTION.max(phi_req),
-        s.step - steps_after_expansion
+        s.state.step - steps_after_expansion
     ));
     if !servo.reached {
         notes.push(format!(
@@ -197,8 +197,8 @@ pub fn pack(
     } else {
         Vec::new()
     };
-    let times = s.times;
-    let time_s = s.time_s;
+    let times = s.times();
+    let time_s = s.state.time_s;
     let spec = finish(
         s,
         params,
@@ -231,8 +231,8 @@ fn finish(
     p_now: f64,
     mut notes: Vec<String>,
 ) -> Result<Specimen, DemError> {
-    let steps = s.step;
-    let mut parts = s.particles;
+    let steps = s.state.step;
+    let mut parts = s.state.particles;
     // The packed radii become the reference radii; masses follow the final size.
     for i in 0..parts.len() {
         let rho = match parts.phase[i] {

@@ -31,7 +31,7 @@ use crate::particles::PairKind;
 use crate::solver::measure::{affine_mean_stress_pa, affine_strain_for, settle_mean_stress};
 use crate::solver::Solver;
 use crate::specimen::Cylinder;
-use crate::stages::pack::PackParams;
+use crate::stages::pack_params::PackParams;
 
 /// Solid fraction the radius expansion grows the particles to, past the
 /// jamming point of a frictionless packing in a cylinder (about 0.60–0.61
@@ -69,14 +69,14 @@ pub(crate) struct ServoOutcome {
 /// chain of mean particles, c = 2R̄·√(k_n/m̄) (k_n of the linear rock-rock
 /// contact law), t = H/c, over the time step.
 fn transit_steps(s: &Solver, height_m: f64) -> u64 {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let n = p.len().max(1) as f64;
     let r = p.radius_m.iter().sum::<f64>() / n;
     let m = p.mass_kg.iter().sum::<f64>() / n;
-    let e = s.table.pairs[PairKind::RockRock.index()].contact_modulus_pa;
+    let e = s.state.table.pairs[PairKind::RockRock.index()].contact_modulus_pa;
     let k = crate::solver::contacts::contact_normal_stiffness(e, r, r);
     let c = 2.0 * r * (k / m).sqrt();
-    ((height_m / c) / s.dt_s).ceil().max(1.0) as u64
+    ((height_m / c) / s.state.dt_s).ceil().max(1.0) as u64
 }
 
 /// The isotropic-stress servo on the time-averaged mean stress p̄ (means over
@@ -118,7 +118,7 @@ pub(crate) fn servo(
         if debug {
             eprintln!(
                 "servo round {rounds} step {} window {window} ln f {x:.5e} p {p:.4e} prev {:.4e} slope {slope:?}",
-                s.step, st.previous_pa
+                s.state.step, st.previous_pa
             );
         }
         if (p - target).abs() <= tol {
@@ -155,10 +155,10 @@ pub(crate) fn servo(
         last = Some((x, p, aim));
         x += dx;
         let eps = dx.exp_m1();
-        for r in s.particles.radius_m.iter_mut() {
+        for r in s.state.particles.radius_m.iter_mut() {
             *r *= 1.0 + eps;
         }
-        s.refresh_contact_coefficients();
+        s.state.refresh_contact_coefficients();
         // Two windows, never "settled" (band −1): the second is the measure.
         st = settle_mean_stress(s, v, window, target, -1.0, f64::INFINITY, 2 * window)?;
     };

@@ -3,8 +3,8 @@
 //! cooling rate, then hold), recording the centre-surface difference, to prove
 //! that the uniform-temperature shortcut holds.
 
-use super::freeze::{FreezeParams, ZERO_C_K};
 use crate::observer::DemObserver;
+use crate::particles::ZERO_C_K;
 use crate::solver::thermal::{IceCurve, ThermalNetwork};
 use crate::solver::Solver;
 use schemars::JsonSchema;
@@ -29,14 +29,30 @@ pub struct TransientReport {
     pub time_step_s: f64,
 }
 
+/// The chamber programme the transient follows (`dem.freeze`'s params).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Programme {
+    /// Chamber temperature at the start, °C.
+    pub start_c: f64,
+    /// The path, warm to cold: chamber temperature, °C, and the ice
+    /// fraction of the pore water there.
+    pub path: Vec<(f64, f64)>,
+    /// Cooling rate of the ramp, °C/min.
+    pub cooling_rate_c_per_min: f64,
+    /// Hold at the last temperature, h.
+    pub hold_h: f64,
+    /// The field counts as uniform once centre and chamber differ by less, °C.
+    pub uniform_threshold_c: f64,
+}
+
 /// Conduction from the cooled surface along the chamber programme.
 pub fn transient(
-    params: &FreezeParams,
+    programme: &Programme,
     s: &mut Solver,
     r_cyl: f64,
     obs: &mut dyn DemObserver,
 ) -> TransientReport {
-    let p = &s.particles;
+    let p = &s.state.particles;
     let rmax = p.radius_m.iter().cloned().fold(0.0, f64::max);
     let zlo = p.position_m.iter().map(|x| x.z).fold(f64::MAX, f64::min);
     let zhi = p.position_m.iter().map(|x| x.z).fold(f64::MIN, f64::max);
@@ -61,35 +77,35 @@ pub fn transient(
         .unwrap_or(0);
     let mut net = ThermalNetwork::build(s, fixed);
     let mut ice = IceCurve::default();
-    let mut pts: Vec<(f64, f64)> = params
+    let mut pts: Vec<(f64, f64)> = programme
         .path
         .iter()
-        .map(|p| (p.temperature_c + ZERO_C_K, p.ice_fraction))
+        .map(|&(temperature_c, ice_fraction)| (temperature_c + ZERO_C_K, ice_fraction))
         .collect();
-    pts.push((params.start_temperature_c + ZERO_C_K, s.ice_fraction()));
+    pts.push((programme.start_c + ZERO_C_K, s.state.ice_fraction()));
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     pts.dedup_by(|a, b| a.0 == b.0);
     ice.points = pts;
     let t_total = {
-        let mut c = params.start_temperature_c;
+        let mut c = programme.start_c;
         let mut t = 0.0;
-        for p in &params.path {
-            t += (p.temperature_c - c).abs() / (params.cooling_rate_c_per_min / 60.0);
-            c = p.temperature_c;
+        for &(temperature_c, _) in &programme.path {
+            t += (temperature_c - c).abs() / (programme.cooling_rate_c_per_min / 60.0);
+            c = temperature_c;
         }
-        t + params.hold_h * 3600.0
+        t + programme.hold_h * 3600.0
     };
     // Without any conducting pipe the stable step is infinite: cap it.
     let dt = (0.5 * net.stable_time_step(s)).min((t_total / 1000.0).max(1e-3));
-    let rate = params.cooling_rate_c_per_min / 60.0;
+    let rate = programme.cooling_rate_c_per_min / 60.0;
     // Chamber programme: ramp through the path temperatures, then hold.
-    let mut prog = vec![(0.0, params.start_temperature_c)];
-    for p in &params.path {
+    let mut prog = vec![(0.0, programme.start_c)];
+    for &(temperature_c, _) in &programme.path {
         let (t0, c0) = *prog.last().unwrap();
-        prog.push((t0 + (p.temperature_c - c0).abs() / rate, p.temperature_c));
+        prog.push((t0 + (temperature_c - c0).abs() / rate, temperature_c));
     }
     let ramp_end = prog.last().unwrap().0;
-    let t_end = ramp_end + params.hold_h * 3600.0;
+    let t_end = ramp_end + programme.hold_h * 3600.0;
     let chamber = |t: f64| {
         for w in prog.windows(2) {
             if t <= w[1].0 {
@@ -121,7 +137,7 @@ pub fn transient(
         k += 1;
         let tc = chamber(t);
         net.step(s, dt, tc + ZERO_C_K, &ice);
-        let centre_c = s.particles.temperature_k[centre] - ZERO_C_K;
+        let centre_c = s.state.particles.temperature_k[centre] - ZERO_C_K;
         let diff = (centre_c - tc).abs();
         rep.max_difference_c = rep.max_difference_c.max(diff);
         if k.is_multiple_of(every) {
@@ -135,7 +151,7 @@ pub fn transient(
             );
             obs.progress("dem.freeze.transient", k, Some(n_steps), t);
         }
-        if t >= ramp_end && diff < params.uniform_threshold_c {
+        if t >= ramp_end && diff < programme.uniform_threshold_c {
             rep.time_to_uniform_s = Some(t - ramp_end);
             rep.uniform_before_hold_end = true;
             break;

@@ -253,7 +253,7 @@ pub fn loaded_solver(
 }
 
 fn platen_gap(s: &Solver) -> f64 {
-    match (s.walls[0].shape, s.walls[1].shape) {
+    match (s.state.walls[0].shape, s.state.walls[1].shape) {
         (WallShape::Plane { point_m: a, .. }, WallShape::Plane { point_m: b, .. }) => b.z - a.z,
         _ => 0.0,
     }
@@ -279,7 +279,7 @@ pub fn ucs(
     )?;
     let mut notes = Vec::new();
     if let Some(r) = params.represented_strain_rate_per_s {
-        s.set_strain_rate(r);
+        s.state.set_strain_rate(r);
         if material.rate_acts() {
             notes.push(format!(
                 "bond strengths at the rate law's value for {r} /s (rock ×{:.3}, ice ×{:.3})",
@@ -296,8 +296,9 @@ pub fn ucs(
     let r0 = spec.cylinder.radius_m;
     let area = std::f64::consts::PI * r0 * r0;
     // Lateral gauge: outer shell, middle third.
-    let r_max = s.particles.radius_m.iter().cloned().fold(0.0, f64::max);
-    let zmid = match s.walls[0].shape {
+    let radii = &s.state.particles.radius_m;
+    let r_max = radii.iter().cloned().fold(0.0, f64::max);
+    let zmid = match s.state.walls[0].shape {
         WallShape::Plane { point_m, .. } => point_m.z + 0.5 * h0,
         _ => 0.5 * h0,
     };
@@ -305,54 +306,56 @@ pub fn ucs(
     // Gauged on the skeleton, as strain gauges glued to the rock are: pore
     // water particles (liquid ones carry no shear and are squeezed out at
     // the surface) do not count.
-    let shell: Vec<usize> = (0..s.particles.len())
+    let shell: Vec<usize> = (0..s.state.particles.len())
         .filter(|&i| {
-            let x = s.particles.position_m[i];
-            s.particles.phase[i] == crate::particles::Phase::Rock
+            let x = s.state.particles.position_m[i];
+            s.state.particles.phase[i] == crate::particles::Phase::Rock
                 && rho(x) > r0 - 2.5 * r_max
                 && (x.z - zmid).abs() < h0 / 6.0
         })
         .collect();
     let shell_r0 = shell
         .iter()
-        .map(|&i| rho(s.particles.position_m[i]))
+        .map(|&i| rho(s.state.particles.position_m[i]))
         .sum::<f64>()
         / shell.len().max(1) as f64;
     let v = params.strain_rate_per_s * h0;
-    s.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
-    s.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
+    s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
+    s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);
     let t_end = params.max_axial_strain / params.strain_rate_per_s;
-    let seating_pa =
-        SEATING_FRACTION * s.table.pairs[0].tensile_pa.max(s.table.pairs[2].tensile_pa);
-    let est_steps = (t_end / s.dt_s).ceil() as u64;
+    let seating_pa = SEATING_FRACTION
+        * s.state.table.pairs[0]
+            .tensile_pa
+            .max(s.state.table.pairs[2].tensile_pa);
+    let est_steps = (t_end / s.state.dt_s).ceil() as u64;
     let every = (est_steps / params.samples).max(1);
     let mut c = UcsCurve::default();
     let mut peak = 0.0f64;
     let mut peak_k = 0usize;
-    let start = s.step;
+    let start = s.state.step;
     let mut cursor = 0usize;
     let (mut nt, mut ns) = (0u64, 0u64);
     loop {
         s.step()?;
-        let k = s.step - start;
+        let k = s.state.step - start;
         if k % every != 0 {
             continue;
         }
-        for cr in &s.cracks[cursor..] {
+        for cr in &s.state.cracks[cursor..] {
             if cr.status == BondStatus::BrokenTensile {
                 nt += 1
             } else {
                 ns += 1
             }
         }
-        cursor = s.cracks.len();
+        cursor = s.state.cracks.len();
         let eps = (h0 - platen_gap(&s)) / h0;
-        let top = s.walls[1].normal_force_n / area;
-        let bot = s.walls[0].normal_force_n / area;
+        let top = s.state.walls[1].normal_force_n / area;
+        let bot = s.state.walls[0].normal_force_n / area;
         let sig = 0.5 * (top + bot);
         let rl = shell
             .iter()
-            .map(|&i| rho(s.particles.position_m[i]))
+            .map(|&i| rho(s.state.particles.position_m[i]))
             .sum::<f64>()
             / shell.len().max(1) as f64;
         let lat = if shell.is_empty() {
@@ -360,7 +363,7 @@ pub fn ucs(
         } else {
             (rl - shell_r0) / shell_r0
         };
-        c.time_s.push(s.time_s);
+        c.time_s.push(s.state.time_s);
         c.axial_strain.push(eps);
         c.lateral_strain.push(lat);
         c.axial_stress_pa.push(sig);
@@ -374,7 +377,7 @@ pub fn ucs(
         }
         obs.sample(
             "dem.ucs",
-            s.time_s,
+            s.state.time_s,
             &[
                 ("axial_strain", eps),
                 ("lateral_strain", lat),
@@ -383,7 +386,7 @@ pub fn ucs(
                 ("shear_cracks", ns as f64),
             ],
         );
-        obs.progress("dem.ucs", k, Some(est_steps), s.time_s);
+        obs.progress("dem.ucs", k, Some(est_steps), s.state.time_s);
         let every_snap = obs.snapshot_interval();
         if every_snap > 0 && (c.time_s.len() as u64).is_multiple_of(every_snap) {
             crate::observer::offer_snapshot(obs, "dem.ucs", &s);
@@ -399,7 +402,7 @@ pub fn ucs(
         }
     }
     crate::observer::offer_snapshot(obs, "dem.ucs", &s);
-    obs.phase_times("dem.ucs", &s.times);
+    obs.phase_times("dem.ucs", &s.times());
     let pre = &c.axial_stress_pa[..=peak_k];
     let mismatch = (0..=peak_k)
         .filter(|&k| pre[k] > 0.2 * peak)
@@ -430,11 +433,11 @@ pub fn ucs(
     let ea: Vec<f64> = band.iter().map(|&k| c.axial_strain[k]).collect();
     let el: Vec<f64> = band.iter().map(|&k| c.lateral_strain[k]).collect();
     let nu = slope_where(&ea, &el, |_, _| true);
-    let plane = main_crack_plane(&s.cracks);
+    let plane = main_crack_plane(&s.state.cracks);
     if let Some((angle, q)) = plane {
         notes.push(crack_note(angle, q));
     }
-    notes.extend(crate::solver::mass_scaling::note(&s.mass_scaling));
+    notes.extend(crate::solver::mass_scaling::note(&s.state.mass_scaling));
     if params.density_scale > 1.0 {
         notes.push(format!(
             "density scaled by {} (time step ×{:.2})",
@@ -455,12 +458,12 @@ pub fn ucs(
         platen_mismatch: mismatch,
         quasi_static: quasi,
         density_scale: params.density_scale,
-        mass_scaling: s.mass_scaling,
+        mass_scaling: s.state.mass_scaling,
         strain_rate_per_s: params.strain_rate_per_s,
-        steps: s.step - start,
+        steps: s.state.step - start,
         relaxation_steps,
-        time_step_s: s.dt_s,
-        cracks: s.cracks.clone(),
+        time_step_s: s.state.dt_s,
+        cracks: s.state.cracks.clone(),
         curve: c,
         notes,
     })

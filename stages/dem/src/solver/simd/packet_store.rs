@@ -6,9 +6,9 @@
 //! NOTE: like [`super::lanes`], only reached from the AVX2-compiled packet
 //! kernel; the layouts these stores rely on are checked at compile time.
 
-use super::bonds::BondRecord;
 use super::lanes::{add_pair_into, Row};
-use super::pairs::SideOut;
+use crate::solver::bonds::BondRecord;
+use crate::solver::side_out::SideOut;
 use crate::vec3::Vec3;
 use std::arch::x86_64::{__m128d, _mm_castps_pd, _mm_cvtpd_ps, _mm_store_sd};
 use std::mem::{offset_of, size_of};

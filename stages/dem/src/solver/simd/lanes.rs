@@ -8,7 +8,7 @@
 //! the scalar laws become masks ([`M4`]) and selects.
 //!
 //! NOTE: the AVX intrinsics are only reached from code compiled with AVX2
-//! enabled (`pairs::run_chunk_avx2`, after a run-time check); every function
+//! enabled (`pair_packet::packet_avx2`, after a run-time check); every function
 //! here is `#[inline(always)]`, so it is inlined into that code.
 
 use crate::vec3::Vec3;

@@ -1,4 +1,4 @@
-//! The packet pair kernel: the fused pair pass of [`super::pairs`] on four
+//! The packet pair kernel: the fused pair pass of [`crate::solver::pairs`] on four
 //! pairs at a time ([`super::lanes`]), for CPUs with AVX2.
 //!
 //! Per chunk, a pre-pass lists the live pairs (an intact bond, touching, or
@@ -16,17 +16,17 @@
 //! test in `pairs.rs` proves it on a state with sliding contacts, open
 //! contacts, skipped pairs and breaking bonds).
 
-use super::bonds::{BondRecord, BondStatus, BondStrength};
-use super::contacts::{contact_open, Kin};
 use super::lanes::{ends_inside, pairs as lane_pairs, rows, Idx4, F4, M4, V4};
-use super::live::{ScanInput, INTACT};
+use super::live::{ChunkLive, ScanInput, INTACT};
 use super::packet_store::{add_first, put_bond, put_contact, put_out};
-use super::pairs::{
-    holds_force, one_pair, Chunk, ChunkPairs, ChunkRange, PairInput, PairRef, PairStep, SideOut,
-    NO_BOND,
-};
 use super::prefetch::prefetch;
 use crate::particles::ParticleSet;
+use crate::solver::bonds::{BondRecord, BondStatus, BondStrength};
+use crate::solver::contacts::{contact_open, Kin};
+use crate::solver::pair_chunks::{Chunk, ChunkPairs, ChunkRange, PairInput, PairStep};
+use crate::solver::pair_links::NO_BOND;
+use crate::solver::pair_scalar::{one_pair, PairRef};
+use crate::solver::side_out::{holds_force, SideOut};
 use crate::vec3::Vec3;
 
 /// Pairs per packet.
@@ -72,7 +72,7 @@ fn lanes3<'a>(f: impl Fn(usize) -> &'a Vec3) -> V4 {
     V4::gather([f(0), f(1), f(2), f(3)])
 }
 
-/// [`super::contacts::rotate_into_plane`] on four lanes (same operations).
+/// [`crate::solver::contacts::rotate_into_plane`] on four lanes (same operations).
 #[inline(always)]
 fn rotate_into_plane(v: V4, n: V4) -> V4 {
     let zero = F4::splat(0.0);
@@ -95,7 +95,7 @@ fn rotate_into_plane(v: V4, n: V4) -> V4 {
     m2.eq(zero).select3(v, r)
 }
 
-/// The pair kinematics of [`super::contacts::PairGeometry`] on four lanes.
+/// The pair kinematics of [`crate::solver::contacts::PairGeometry`] on four lanes.
 struct Geometry4 {
     n: V4,
     gap: F4,
@@ -113,7 +113,7 @@ struct Contact4 {
     fn_: F4,
     /// Lanes that slide (touching only).
     slide: M4,
-    /// Slip loss of each sliding lane, J ([`super::contacts::slide_loss`]; computed here, so
+    /// Slip loss of each sliding lane, J ([`crate::solver::contacts::slide_loss`]; computed here, so
     /// the rotated, trial and capped forces need not live on).
     loss: F4,
     /// Final shear force, N.
@@ -131,7 +131,7 @@ struct Geo4 {
     r_over_j: F4,
 }
 
-/// [`super::bonds::BondGeometry::from_parts`] on four lanes (same operations; the exact
+/// [`crate::solver::bonds::BondGeometry::from_parts`] on four lanes (same operations; the exact
 /// divisions by 4 and 2 as products with 1/4 and 1/2): from R̄ `rb`, k̄_n
 /// `kn` and k̄_s/k̄_n `sf`, so a packet reads 16 B a bond instead of 64.
 #[inline(always)]
@@ -208,7 +208,7 @@ fn geometry4(
     }
 }
 
-/// [`super::contacts::contact_part`] on four lanes (results used where touching).
+/// [`crate::solver::contacts::contact_part`] on four lanes (results used where touching).
 #[inline(always)]
 fn contact4(
     g: &Geometry4,
@@ -249,7 +249,7 @@ fn slide_loss4(f_rot: V4, cap: V4, trial: V4, ks: F4) -> F4 {
     (f_rot + cap).dot(trial - cap) / (F4::splat(2.0) * ks)
 }
 
-/// [`super::bonds::bond_part`] on four lanes (results used where intact).
+/// [`crate::solver::bonds::bond_part`] on four lanes (results used where intact).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn bond4(
@@ -368,9 +368,15 @@ fn prefetch_second_kinematics(kin: &Kin, pairs: &[[u32; 2]], live: &[u32], at: u
     }
 }
 
-/// All pairs of the chunk's first particles, four at a time.
+/// All pairs of the chunk's first particles, four at a time, with the
+/// chunk's kept live-pair list `chunk_live`.
 #[inline(always)]
-pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> PairStep {
+fn packet_body(
+    p: &ParticleSet,
+    inp: &PairInput,
+    ch: &mut Chunk,
+    chunk_live: &mut ChunkLive,
+) -> PairStep {
     let ChunkRange { pa, pb, k0, k1, b0 } = ChunkRange::of(inp.links, ch.c);
     let kin = Kin::new(p);
     let cp = ChunkPairs::of(inp, k0, k1);
@@ -413,7 +419,7 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     let mu_t = F4::new([fac[0][1], fac[1][1], fac[2][1], 0.0]);
     let (dt, beta, zero) = (F4::splat(inp.dt_s), F4::splat(inp.beta), F4::splat(0.0));
     let mut acc = PairStep::default();
-    let live = ch.live.live(&ScanInput {
+    let live = chunk_live.live(&ScanInput {
         kin: &kin,
         ends: pairs,
         bond_of,
@@ -619,10 +625,44 @@ pub(super) fn packet_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> P
     }
     drop(live);
     if stale_bond || !acc.broken.is_empty() {
-        ch.live.forget();
+        chunk_live.forget();
     }
     acc
 }
+
+/// A build of the packet kernel: [`packet_body`] compiled with the CPU
+/// features `$features` enabled (the same source; only the encoding
+/// differs).
+macro_rules! packet_build {
+    ($(#[$doc:meta])* $name:ident, $features:literal) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// The CPU must support every feature the build enables.
+        #[target_feature(enable = $features)]
+        pub(super) unsafe fn $name(
+            p: &ParticleSet,
+            inp: &PairInput,
+            ch: &mut Chunk,
+            chunk_live: &mut ChunkLive,
+        ) -> PairStep {
+            packet_body(p, inp, ch, chunk_live)
+        }
+    };
+}
+
+packet_build!(
+    /// The packet kernel compiled for AVX2.
+    packet_avx2,
+    "avx2"
+);
+packet_build!(
+    /// The packet kernel compiled for AVX2 with AVX-512F and AVX-512VL: the
+    /// same 256-bit source, encoded with EVEX (32 vector registers, mask
+    /// registers).
+    packet_avx512,
+    "avx2,avx512f,avx512vl"
+);
 
 #[cfg(test)]
 mod tests {

@@ -16,7 +16,7 @@
 //!
 //! A pair's gap can close by at most 2·(d + g) since the reference state,
 //! with d the largest centre displacement and g the largest radius growth
-//! (the Verlet list's rule, [`super::neighbours`]). With `reach` the largest
+//! (the Verlet list's rule, [`crate::solver::neighbours`]). With `reach` the largest
 //! 2·(d + g) of any step since the reference, a pair whose bound is at least
 //! `reach` has touched at no step since, so it holds nothing and is apart
 //! now: it is skipped untested. The others get the scan's full test. So the
@@ -30,10 +30,11 @@
 //! go when the Verlet list is rebuilt (which also follows every external
 //! change of the state).
 
-use super::bonds::{BondRecord, BondStatus};
-use super::contacts::Kin;
-use super::pairs::{holds_force, SideOut, NO_BOND};
 use super::prefetch::prefetch;
+use crate::solver::bonds::{BondRecord, BondStatus};
+use crate::solver::contacts::Kin;
+use crate::solver::pair_links::NO_BOND;
+use crate::solver::side_out::{holds_force, SideOut};
 use crate::vec3::Vec3;
 use std::borrow::Cow;
 
@@ -129,13 +130,13 @@ impl ChunkLive {
 
     /// True while the lists hold a scan (for tests).
     #[cfg(test)]
-    pub(super) fn is_kept(&self) -> bool {
+    pub(crate) fn is_kept(&self) -> bool {
         self.valid
     }
 
     /// Kept pairs a step with gap closure `reach_m` skips untested (for tests).
     #[cfg(test)]
-    pub(super) fn skipped(&self, reach_m: f64) -> usize {
+    pub(crate) fn skipped(&self, reach_m: f64) -> usize {
         match self.valid {
             true => self.others_gap.iter().filter(|&&g| g >= reach_m).count(),
             false => 0,

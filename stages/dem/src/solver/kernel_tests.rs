@@ -1,9 +1,16 @@
-//! The kept live-pair lists ([`super::live`]) against a rescan at every
-//! step: the same bits, step after step, through breaking bonds, contacts
-//! that come and go, pairs skipped by the gap bound and Verlet rebuilds.
+//! The step's machinery never changes a bit: every kernel gives the same
+//! states; the kept live-pair lists ([`super::simd::live`]) give the bits of
+//! a rescan at every step, through breaking bonds, contacts that come and
+//! go, pairs skipped by the gap bound and Verlet rebuilds; and the
+//! integrate pass's prefetch choice leaves the state alone.
 
 use super::bonds::BondStatus;
-use super::{Solver, SolverConfig};
+use super::config::SolverConfig;
+use super::kernel::{Kernel, KernelChoice};
+use super::prefetch_choice::{PrefetchChoice, TRIAL_STEPS, WARM_STEPS};
+use super::simd::{ChunkLive, Packet, PREFETCH_MIN_PARTICLES};
+use super::step::Solver;
+use super::test_scenes::bonded_lattice;
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;
@@ -13,7 +20,49 @@ use crate::vec3::Vec3;
 /// ~0.3 m/s (contacts come and go, bonds break, and the kept lists serve
 /// most steps).
 fn lattice() -> Solver {
-    super::test_scenes::bonded_lattice(12, 1.998e-3, 2e-6, 0.4, 11)
+    bonded_lattice(12, 1.998e-3, 2e-6, 0.4, 11)
+}
+
+/// One step of `kept` (its kept live-pair lists serving) and of `fresh`
+/// (rescanning every chunk), which must end in the same state.
+fn step_both(kept: &mut Solver, fresh: &mut Solver, step: usize) {
+    fresh.scratch.live.iter_mut().for_each(ChunkLive::forget);
+    kept.step().unwrap();
+    fresh.step().unwrap();
+    assert!(
+        kept.state.state_words() == fresh.state.state_words(),
+        "kept lists and rescans differ after step {step}"
+    );
+}
+
+/// The lattice run 200 steps from the same start by every kernel this CPU
+/// has: the same state, bit for bit, as the scalar kernel's.
+#[test]
+fn every_kernel_gives_the_same_states() {
+    let start = lattice();
+    let run = |choice: KernelChoice| {
+        let config = SolverConfig {
+            kernel: choice,
+            ..start.config.clone()
+        };
+        let mut s = Solver::resume(start.state.clone(), config).unwrap();
+        for _ in 0..200 {
+            s.step().unwrap();
+        }
+        (s.kernel(), s.state.state_words())
+    };
+    let (_, scalar) = run(KernelChoice::Scalar);
+    let mut ran = vec![Kernel::Scalar.name()];
+    for choice in [KernelChoice::Auto, KernelChoice::Avx2, KernelChoice::Avx512] {
+        if choice.resolve().is_err() {
+            eprintln!("kernel = {:?}: not on this CPU", choice.name());
+            continue;
+        }
+        let (kernel, words) = run(choice);
+        assert!(words == scalar, "{} differs from scalar", kernel.name());
+        ran.push(kernel.name());
+    }
+    eprintln!("kernels compared: {ran:?}");
 }
 
 /// How many pairs the kept lists skip untested, step after step.
@@ -31,7 +80,8 @@ impl SkipTally {
     /// Count the pairs `s`'s next step skips (its reach is the last step's
     /// or more).
     fn count(&mut self, s: &Solver) {
-        let now: usize = s.live.iter().map(|l| l.skipped(s.reach_m)).sum();
+        let sc = &s.scratch;
+        let now: usize = sc.live.iter().map(|l| l.skipped(sc.reach_m)).sum();
         self.skipped += now;
         self.fewer += self.last.is_some_and(|last| now < last && now > 0) as usize;
         self.last = Some(now);
@@ -40,11 +90,11 @@ impl SkipTally {
 
 #[test]
 fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
-    if !super::pairs::pair_kernel().is_packet() {
+    let (mut kept, mut fresh) = (lattice(), lattice());
+    if kept.kernel() == Kernel::Scalar {
         eprintln!("no packet kernel on this CPU: the kept lists are not used");
         return;
     }
-    let (mut kept, mut fresh) = (lattice(), lattice());
     let (mut tally, mut closed) = (SkipTally::default(), 0.0f64);
     let mut kept_chunks = 0;
     for step in 0..400 {
@@ -53,7 +103,7 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
         // records may: intact bonds broken, broken ones made intact.
         if step == 150 || step == 250 {
             for s in [&mut kept, &mut fresh] {
-                let recs = &mut s.bonds.records;
+                let recs = &mut s.state.bonds.records;
                 for b in (0..recs.len()).step_by(97) {
                     recs[b].status = match (step, recs[b].status) {
                         (150, BondStatus::Intact) => BondStatus::BrokenShear,
@@ -63,17 +113,12 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
                 }
             }
         }
-        kept_chunks += kept.live.iter().filter(|l| l.is_kept()).count();
-        fresh.forget_live();
-        kept.step().unwrap();
-        fresh.step().unwrap();
-        assert!(
-            kept.state_words() == fresh.state_words(),
-            "kept lists and rescans differ after step {step}"
-        );
-        closed = closed.max(kept.reach_m);
+        kept_chunks += kept.scratch.live.iter().filter(|l| l.is_kept()).count();
+        step_both(&mut kept, &mut fresh, step);
+        closed = closed.max(kept.scratch.reach_m);
     }
     let broken = kept
+        .state
         .bonds
         .records
         .iter()
@@ -84,10 +129,10 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
         "400 steps: {broken} bonds broken, {rebuilds} Verlet builds, gap closure up to {closed:.3e} m, {} pair-steps skipped untested, {} steps on which fewer were skipped than on the last, {kept_chunks} of {} chunk-steps from kept lists",
         tally.skipped,
         tally.fewer,
-        400 * kept.live.len()
+        400 * kept.scratch.live.len()
     );
     assert!(
-        kept_chunks > 100 * kept.live.len(),
+        kept_chunks > 100 * kept.scratch.live.len(),
         "the kept lists serve most steps"
     );
     assert!(broken > 0, "bonds break");
@@ -98,7 +143,7 @@ fn kept_live_lists_give_the_bits_of_a_rescan_every_step() {
 /// gap bound. Every pair must touch at the step a rescan finds it touching.
 #[test]
 fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
-    if !super::pairs::pair_kernel().is_packet() {
+    if Packet::avx2().is_none() {
         eprintln!("no packet kernel on this CPU: the kept lists are not used");
         return;
     }
@@ -135,14 +180,8 @@ fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
     let mut tally = SkipTally::default();
     for step in 0..300 {
         tally.count(&kept);
-        fresh.forget_live();
-        kept.step().unwrap();
-        fresh.step().unwrap();
-        assert!(
-            kept.state_words() == fresh.state_words(),
-            "kept lists and rescans differ after step {step}"
-        );
-        let x = &kept.particles.position_m;
+        step_both(&mut kept, &mut fresh, step);
+        let x = &kept.state.particles.position_m;
         for (k, t) in first_touch.iter_mut().enumerate() {
             if t.is_none() && (x[2 * k + 1] - x[2 * k]).norm() < 2e-3 {
                 *t = Some(step);
@@ -161,4 +200,29 @@ fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
         first_touch.iter().flatten().count() >= 8,
         "most pairs come into contact"
     );
+}
+
+/// The hint never changes a bit: a solver large enough to prefetch ends
+/// in the same state with the trial, with the hint always on and with
+/// it always off, through the trial and past it.
+#[test]
+fn the_prefetch_choice_never_changes_the_state() {
+    let steps = WARM_STEPS + 2 * TRIAL_STEPS + 10;
+    let run = |fixed: Option<bool>| {
+        let mut s = bonded_lattice(35, 1.95e-3, 4e-5, 2.0, 3);
+        assert!(s.state.particles.len() >= PREFETCH_MIN_PARTICLES);
+        if let Some(on) = fixed {
+            s.scratch.integrate_prefetch = PrefetchChoice::fixed(on);
+        }
+        for _ in 0..steps {
+            s.step().unwrap();
+        }
+        (s.state.state_words(), s.integrate_prefetch())
+    };
+    let (timed, choice) = run(None);
+    assert!(choice.is_some(), "the trial ended within {steps} steps");
+    let (on, _) = run(Some(true));
+    let (off, _) = run(Some(false));
+    assert!(timed == on, "the timed choice changed the state");
+    assert!(on == off, "the hint changed the state");
 }
