@@ -54,6 +54,10 @@ pub enum BenchCommand {
         /// Write the packing used as `x y z r` text to this file (for other DEM codes).
         #[arg(long)]
         write_packing: Option<PathBuf>,
+        /// Kernel of the solver's hot loops: auto (the fastest the CPU has),
+        /// scalar, avx2 or avx512; every kernel gives the same digest.
+        #[arg(long, default_value = "auto")]
+        kernel: frostrock_dem::solver::KernelChoice,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -135,12 +139,14 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
             packing,
             seed,
             write_packing,
+            kernel,
             json,
         } => {
             let params = frostrock_dem::BenchParams {
                 particles,
                 steps,
                 runs,
+                kernel,
                 ..Default::default()
             };
             let bytes = match &packing {

@@ -1,99 +1,104 @@
-//! End to end: where the CPU has AVX2, the DEM runs the packet pair kernel
-//! (built with AVX-512F/VL as well where the CPU has those) and the vector
-//! integrate; a CPU without AVX2 runs the scalar forms. `FROSTROCK_DEM_SCALAR=1`
-//! forces the scalar forms here and `FROSTROCK_DEM_AVX2=1` the AVX2 build.
-//! All must give the same artifacts, hash for hash, so a cache filled on one
-//! machine serves the other.
+//! End to end: every kernel of the DEM solver (the `kernel` param of the
+//! stages that run it: `auto`, `scalar`, `avx2`, `avx512`) gives the same
+//! artifacts, hash for hash, so a cache filled on one machine serves
+//! another. The choice is part of each node's params, so of its cache key;
+//! `auto` (the default) is left out of the params and keeps the keys of
+//! pipelines that do not set it.
 
 mod common;
 
 use common::*;
+use frostrock_dem::solver::KernelChoice;
 
-/// Which kernel a run is asked for: the CPU's best, the AVX2 build, scalar.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Kernel {
-    Best,
-    Avx2,
-    Scalar,
+/// The kernels this CPU runs, `auto` first (an explicit choice the CPU
+/// lacks is refused, so it is left out).
+fn kernels() -> Vec<KernelChoice> {
+    let ks: Vec<KernelChoice> = KernelChoice::ALL
+        .into_iter()
+        .filter(|k| k.resolve().is_ok())
+        .collect();
+    eprintln!("kernels on this CPU: {ks:?}");
+    assert_eq!(ks[..2], [KernelChoice::Auto, KernelChoice::Scalar]);
+    ks
 }
 
-/// `frostrock ARGS --json` in `cwd` with the kernel's environment; its
-/// parsed stdout.
-fn run(cwd: &std::path::Path, args: &[&str], kernel: Kernel) -> serde_json::Value {
-    let out = frostrock_with(cwd, args, |cmd| {
-        cmd.env_remove("FROSTROCK_DEM_SCALAR")
-            .env_remove("FROSTROCK_DEM_AVX2");
-        match kernel {
-            Kernel::Best => {}
-            Kernel::Avx2 => {
-                cmd.env("FROSTROCK_DEM_AVX2", "1");
-            }
-            Kernel::Scalar => {
-                cmd.env("FROSTROCK_DEM_SCALAR", "1");
-            }
-        }
-    });
-    assert!(
-        out.status.success(),
-        "frostrock {args:?} ({kernel:?})\nstderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+/// The pipeline text with `kernel = "<k>"` in every DEM node (none for `auto`).
+fn with_kernel(pipeline: &str, k: KernelChoice) -> String {
+    pipeline
+        .lines()
+        .map(|l| match l.starts_with("stage = \"dem.") && !k.is_auto() {
+            true => format!("{l}\nkernel = \"{}\"\n", k.name()),
+            false => format!("{l}\n"),
+        })
+        .collect()
 }
 
 #[test]
-fn every_pair_kernel_gives_the_same_artifacts() {
-    let dir = scratch("kernels");
-    let bench = [
-        "bench",
-        "dem",
-        "--particles",
-        "500",
-        "--steps",
-        "5",
-        "--json",
-    ];
-    let benches = [Kernel::Scalar, Kernel::Avx2, Kernel::Best].map(|k| run(&dir, &bench, k));
-    assert_eq!(benches[0]["pair_kernel"], "scalar");
-    let kernels: Vec<&str> = benches
+fn every_kernel_gives_the_same_bench_state() {
+    let dir = scratch("kernels-bench");
+    let runs: Vec<serde_json::Value> = kernels()
+        .into_iter()
+        .map(|k| {
+            let args: Vec<&str> = "bench dem --particles 500 --steps 5 --json --kernel"
+                .split(' ')
+                .chain([k.name()])
+                .collect();
+            run_json(&dir, &args, 0)
+        })
+        .collect();
+    assert_eq!(runs[1]["pair_kernel"], "scalar");
+    let ran: Vec<&str> = runs
         .iter()
         .map(|b| b["pair_kernel"].as_str().unwrap())
         .collect();
-    eprintln!("kernels that ran: {kernels:?}");
-    if kernels[1] != "packet-avx2" {
-        eprintln!("no AVX2 on this CPU: every run takes the scalar forms");
-    }
-    assert!(
-        kernels[2] == kernels[1] || kernels[2] == "packet-avx512vl",
-        "{kernels:?}"
-    );
+    eprintln!("kernels that ran: {ran:?}");
     // The bench's loaded specimen ends in the same state, bit for bit.
     let digest = |v: &serde_json::Value| v["state_blake3"].as_str().unwrap().to_owned();
-    assert_eq!(digest(&benches[0]).len(), 64);
-    for b in &benches[1..] {
-        assert_eq!(digest(&benches[0]), digest(b), "{}", b["pair_kernel"]);
+    assert_eq!(digest(&runs[0]).len(), 64);
+    for b in &runs[1..] {
+        assert_eq!(digest(&runs[0]), digest(b), "{}", b["pair_kernel"]);
     }
-    let file = root().join("tests/data/dem-kernels.toml");
-    let f = file.to_str().unwrap();
-    let report = |kernel: Kernel| {
-        let out = dir.join(format!("{kernel:?}"));
-        let (c, o) = (out.join("cache"), out.to_str().unwrap().to_owned());
-        let c = c.to_str().unwrap().to_owned();
-        let v = run(
-            &dir,
-            &["run", f, "--json", "--cache", &c, "--out", &o],
-            kernel,
-        );
-        node_field(&v, "output")
-    };
-    let best = report(Kernel::Best);
-    let dem = best
-        .iter()
-        .filter(|(id, _)| !id.starts_with("pore"))
-        .count();
-    assert_eq!(dem, 3, "pack, freeze and UCS ran: {best:?}");
-    assert_eq!(best, report(Kernel::Scalar));
-    if kernels[2] != kernels[1] {
-        assert_eq!(best, report(Kernel::Avx2));
+}
+
+#[test]
+fn every_kernel_gives_the_same_artifacts() {
+    let dir = scratch("kernels-pipeline");
+    let text = std::fs::read_to_string(root().join("tests/data/dem-kernels.toml")).unwrap();
+    // One cache for all runs: a kernel's DEM nodes must miss the entries
+    // another kernel left (their keys differ), the pore nodes hit them.
+    let cache = dir.join("cache");
+    let cache = cache.to_str().unwrap();
+    let mut first: Option<Vec<(String, String)>> = None;
+    for k in kernels() {
+        let file = dir.join(format!("dem-kernels-{}.toml", k.name()));
+        std::fs::write(&file, with_kernel(&text, k)).unwrap();
+        let out = dir.join(k.name());
+        let args = [
+            "run",
+            file.to_str().unwrap(),
+            "--json",
+            "--cache",
+            cache,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let v = run_json(&dir, &args, 0);
+        let outputs = node_field(&v, "output");
+        let dem: Vec<(String, String)> = caches(&v)
+            .into_iter()
+            .filter(|(id, _)| !id.starts_with("pore"))
+            .collect();
+        assert_eq!(dem.len(), 3, "pack, freeze and UCS ran: {outputs:?}");
+        match &first {
+            None => first = Some(outputs),
+            Some(auto) => {
+                assert_eq!(auto, &outputs, "kernel = {:?}", k.name());
+                assert!(
+                    dem.iter().all(|(_, c)| c == "miss"),
+                    "kernel = {:?} is in the DEM nodes' keys: {dem:?}",
+                    k.name()
+                );
+            }
+        }
     }
 }

@@ -499,6 +499,7 @@ fn dem_impact(
     sink: &dyn crate::stage::NodeSink,
 ) -> Result<ImpactReport, DemRunError> {
     use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
+    use frostrock_dem::solver::KernelChoice;
     let bad = |m: String| DemRunError::Stage(StageError::BadInput(m));
     if inputs.type_of("dem_specimen").is_none() {
         return Err(bad(
@@ -545,6 +546,12 @@ fn dem_impact(
         max_substeps: d.max_substeps,
         relax_ratio: d.relax_ratio,
         relax_steps: d.relax_steps,
+        kernel: match d.kernel {
+            sim::DemKernel::Auto => KernelChoice::Auto,
+            sim::DemKernel::Scalar => KernelChoice::Scalar,
+            sim::DemKernel::Avx2 => KernelChoice::Avx2,
+            sim::DemKernel::Avx512 => KernelChoice::Avx512,
+        },
     };
     bp.validate("dem").map_err(|e| bad(e.to_string()))?;
     let times = Arc::new(std::sync::Mutex::new(

@@ -4,6 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use frostrock_dem::bench::bench_pack_params;
+use frostrock_dem::solver::KernelChoice;
 use frostrock_dem::stages::ucs::loaded_solver;
 use frostrock_dem::{pack, Vec3};
 
@@ -12,7 +13,8 @@ fn step(c: &mut Criterion) {
     pp.expansion_steps = 800;
     let sp = pack(&pp, 1, &mut ()).expect("pack");
     let n = sp.particles.len();
-    let (mut s, _, _) = loaded_solver(&sp, &sp.material, 0.7, 1.0, 1.0).expect("solver");
+    let (mut s, _, _) =
+        loaded_solver(&sp, &sp.material, 0.7, 1.0, 1.0, KernelChoice::Auto).expect("solver");
     let v = sp.cylinder.height_m;
     s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
     s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);

@@ -6,6 +6,7 @@
 //! `cargo run --release -p frostrock-dem --example ucs_trace -- <Specimen or FrozenSpecimen JSON> [strain_rate_per_s] [steps] [every] [mass_scaling_gain]`
 
 use frostrock_dem::solver::walls::WallShape;
+use frostrock_dem::solver::KernelChoice;
 use frostrock_dem::specimen_json::specimen_from_json;
 use frostrock_dem::stages::ucs::loaded_solver;
 use frostrock_dem::Vec3;
@@ -32,7 +33,8 @@ fn main() {
     drop(text);
     let spec = spec.spatially_sorted();
     let n = spec.particles.len() as f64;
-    let (mut s, zlo, zhi) = loaded_solver(&spec, &spec.material, 0.7, 1.0, gain).expect("solver");
+    let (mut s, zlo, zhi) =
+        loaded_solver(&spec, &spec.material, 0.7, 1.0, gain, KernelChoice::Auto).expect("solver");
     let v = rate * (zhi - zlo);
     s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
     s.state.walls[1].velocity_m_per_s = Vec3::new(0.0, 0.0, -0.5 * v);

@@ -8,7 +8,7 @@ use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::solver::bonds::BondRecord;
-use crate::solver::{Kernel, PhaseTimes};
+use crate::solver::{Kernel, KernelChoice, PhaseTimes};
 use crate::specimen::{Cylinder, PackReport, Specimen};
 use crate::stages::pack::{pack, PackParams};
 use crate::stages::ucs::loaded_solver;
@@ -42,6 +42,9 @@ pub struct BenchParams {
     /// Timed runs, each from the same start (the specimen built once). Range [1, 1000].
     #[schemars(range(min = 1, max = 1000))]
     pub runs: u64,
+    /// Kernel of the solver's hot loops: `auto` (default: the fastest the
+    /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
+    pub kernel: KernelChoice,
 }
 
 impl Default for BenchParams {
@@ -51,6 +54,7 @@ impl Default for BenchParams {
             steps: DEFAULT_BENCH_STEPS,
             strain_rate_per_s: 1.0,
             runs: DEFAULT_BENCH_RUNS,
+            kernel: KernelChoice::Auto,
         }
     }
 }
@@ -118,11 +122,10 @@ pub struct BenchReport {
     pub setup_s: f64,
     /// Time step, s.
     pub time_step_s: f64,
-    /// The pair kernel that ran: `packet-avx512vl`, `packet-avx2` or
-    /// `scalar` (same bits; the environment variable `FROSTROCK_DEM_SCALAR`
-    /// forces the scalar one, `FROSTROCK_DEM_AVX2` the AVX2 build).
+    /// The kernel that ran: `packet-avx512vl`, `packet-avx2` or `scalar`
+    /// (same bits; [`BenchParams::kernel`] chooses).
     pub pair_kernel: String,
-    /// BLAKE3 of the state after the timed steps ([`crate::solver::Solver::state_words`]
+    /// BLAKE3 of the state after the timed steps ([`crate::solver::DemState::state_words`]
     /// as little-endian bytes), hex. The same at any thread count, with either
     /// pair kernel, and in every run: a build or machine that gives another
     /// digest for the same command computes other numbers.
@@ -311,6 +314,7 @@ fn timed_run(spec: &Specimen, params: &BenchParams) -> Result<Run, DemError> {
         crate::solver::DEFAULT_DAMPING,
         1.0,
         1.0,
+        params.kernel,
     )?;
     let v = params.strain_rate_per_s * spec.cylinder.height_m;
     s.state.walls[0].velocity_m_per_s = Vec3::new(0.0, 0.0, 0.5 * v);
@@ -359,7 +363,13 @@ pub fn bench(
     let t0 = Instant::now();
     let spec = match packing {
         Some((name, bytes)) => parse_packing(name, bytes, &MaterialParams::default())?,
-        None => pack(&bench_pack_params(params.particles), seed, &mut ())?,
+        None => {
+            let pp = PackParams {
+                kernel: params.kernel,
+                ..bench_pack_params(params.particles)
+            };
+            pack(&pp, seed, &mut ())?
+        }
     };
     let built_s = t0.elapsed().as_secs_f64();
     let mut runs = Vec::with_capacity(params.runs as usize);

@@ -176,6 +176,7 @@ impl BarCoupledSpecimen {
         let walls = vec![plane(lo - clear, 1.0), plane(hi + clear, -1.0)];
         let mut cfg = SolverConfig::for_particles(p);
         cfg.damping = RELAX_DAMPING;
+        cfg.kernel = params.kernel;
         let mut s = Solver::new(
             p.clone(),
             specimen.bonds.clone(),

@@ -2,8 +2,8 @@
 //! crack set and its box-counting dimension, crack counts, the energy split
 //! and the numbers of the run.
 
-use super::energy::ImpactEnergy;
 use super::coupled::BarCoupledSpecimen;
+use super::energy::ImpactEnergy;
 use crate::fractal::{box_counting_3d, crack_fit_sizes, FractalFit};
 use crate::fragments::{fragment_report, FragmentReport};
 use crate::particles::PairKind;

@@ -1,6 +1,7 @@
 //! [`BarCouplingParams`]: the knobs of a DEM specimen run between two bars.
 
 use crate::error::{check_range, ParamError};
+use crate::solver::KernelChoice;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +45,10 @@ pub struct BarCouplingParams {
     /// Largest relaxation steps; [0, 1e7], default [`DEFAULT_IMPACT_RELAX_STEPS`].
     #[schemars(range(min = 0, max = 10000000))]
     pub relax_steps: u64,
+    /// Kernel of the solver's hot loops: `auto` (default: the fastest the
+    /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
+    #[serde(skip_serializing_if = "KernelChoice::is_auto")]
+    pub kernel: KernelChoice,
 }
 
 impl Default for BarCouplingParams {
@@ -54,6 +59,7 @@ impl Default for BarCouplingParams {
             max_substeps: DEFAULT_MAX_SUBSTEPS,
             relax_ratio: DEFAULT_IMPACT_RELAX_RATIO,
             relax_steps: DEFAULT_IMPACT_RELAX_STEPS,
+            kernel: KernelChoice::Auto,
         }
     }
 }

@@ -80,24 +80,3 @@ impl Dissipation {
         self.input_j() - stored.total_j() - self.dissipated_j()
     }
 }
-
-/// Per-step partial sums of one parallel pass, folded in chunk order.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct StepLoss {
-    /// Friction or broken-bond energy of the step, J.
-    pub a: f64,
-    /// Second term (rotational damping), J.
-    pub b: f64,
-}
-
-impl StepLoss {
-    /// Sum in slice order (fixed chunks give a thread-count independent result).
-    pub fn fold(parts: &[StepLoss]) -> StepLoss {
-        let mut s = StepLoss::default();
-        for p in parts {
-            s.a += p.a;
-            s.b += p.b;
-        }
-        s
-    }
-}

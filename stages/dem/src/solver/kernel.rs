@@ -31,6 +31,14 @@ pub enum KernelChoice {
 }
 
 impl KernelChoice {
+    /// Every choice.
+    pub const ALL: [KernelChoice; 4] = [
+        KernelChoice::Auto,
+        KernelChoice::Scalar,
+        KernelChoice::Avx2,
+        KernelChoice::Avx512,
+    ];
+
     /// The choice as the params write it.
     pub fn name(self) -> &'static str {
         match self {
@@ -69,6 +77,19 @@ impl KernelChoice {
             KernelChoice::Avx2 => needs(Packet::avx2(), "AVX2"),
             KernelChoice::Avx512 => needs(Packet::avx512(), "AVX2, AVX-512F and AVX-512VL"),
         }
+    }
+}
+
+impl std::str::FromStr for KernelChoice {
+    type Err = String;
+
+    /// A choice by the name the params write (`auto`, `scalar`, `avx2`,
+    /// `avx512`), as a command-line option takes it.
+    fn from_str(s: &str) -> Result<Self, String> {
+        KernelChoice::ALL
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| format!("unknown kernel {s:?}: one of auto, scalar, avx2, avx512"))
     }
 }
 
@@ -120,19 +141,17 @@ mod tests {
         assert_eq!(auto, best.map_or(Kernel::Scalar, Kernel::Packet));
     }
 
-    /// The params' spelling, and `auto` as the default.
+    /// The params' spelling (in JSON and on a command line), and `auto` as
+    /// the default.
     #[test]
     fn choices_read_as_the_params_write_them() {
-        for c in [
-            KernelChoice::Auto,
-            KernelChoice::Scalar,
-            KernelChoice::Avx2,
-            KernelChoice::Avx512,
-        ] {
+        for c in KernelChoice::ALL {
             let json = serde_json::to_string(&c).unwrap();
             assert_eq!(json, format!("\"{}\"", c.name()));
             assert_eq!(serde_json::from_str::<KernelChoice>(&json).unwrap(), c);
+            assert_eq!(c.name().parse::<KernelChoice>().unwrap(), c);
         }
+        assert!("avx3".parse::<KernelChoice>().is_err());
         assert!(KernelChoice::default().is_auto());
         assert!(serde_json::from_str::<KernelChoice>("\"avx3\"").is_err());
     }

@@ -16,8 +16,8 @@
 //! whose own step new contacts or wall candidates have put below it gets
 //! the inertia to reach it again (factors only grow; velocities stay, as in
 //! PFC's density scaling, and the kinetic energy added is booked as an
-//! external change). Before session 15 the factors were fixed at the start
-//! and the step fell to 1.36–1.42× instead of the 1.6× asked for.
+//! external change). Factors fixed at the start would not hold the gain:
+//! as contacts form the step falls (to 1.36–1.42× where 1.6× was asked for).
 //!
 //! What it changes: inertia only (the particles' physical mass, used for heat
 //! capacity and reports, stays). Quasi-static results (static equilibrium)

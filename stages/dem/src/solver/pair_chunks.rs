@@ -36,7 +36,7 @@ pub struct PairState<'a> {
     /// Per-pair second-side output.
     pub out: &'a mut [SideOut],
     /// Per-particle first-side sums [force, torque].
-    pub first: &'a mut [[Vec3; 2]],
+    pub first_side: &'a mut [[Vec3; 2]],
     /// Contact shear history.
     pub shear: &'a mut [Vec3],
     /// Contact normal force.
@@ -89,20 +89,20 @@ pub(super) fn split_chunks<'a>(links: &PairLinks, st: PairState<'a>) -> Vec<Chun
     let shears = split_at_bounds(st.shear, &pair_bounds);
     let normals = split_at_bounds(st.normal, &pair_bounds);
     let recs = split_at_bounds(st.records, &links.chunk_bond);
-    let firsts = split_at_bounds(st.first, &links.chunk_particle);
+    let firsts = split_at_bounds(st.first_side, &links.chunk_particle);
     outs.into_iter()
         .zip(shears)
         .zip(normals)
         .zip(recs)
         .zip(firsts)
         .enumerate()
-        .map(|(c, ((((out, shear), normal), recs), first))| Chunk {
+        .map(|(c, ((((out, shear), normal), recs), first_side))| Chunk {
             c,
             out,
             shear,
             normal,
             recs,
-            first,
+            first_side,
         })
         .collect()
 }
@@ -168,5 +168,5 @@ pub(super) struct Chunk<'a> {
     /// Bond records of the chunk.
     pub recs: &'a mut [BondRecord],
     /// First-side sums of the chunk's first particles.
-    pub first: &'a mut [[Vec3; 2]],
+    pub first_side: &'a mut [[Vec3; 2]],
 }

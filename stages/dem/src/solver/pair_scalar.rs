@@ -29,7 +29,7 @@ pub(super) fn chunk_body(p: &ParticleSet, inp: &PairInput, ch: &mut Chunk) -> Pa
     let (out, shear, normal) = (&mut ch.out[..np], &mut ch.shear[..np], &mut ch.normal[..np]);
     let starts = &inp.links.first_start[pa..pb + 1];
     let mut acc = PairStep::default();
-    for (w, fi) in starts.windows(2).zip(ch.first.iter_mut()) {
+    for (w, fi) in starts.windows(2).zip(ch.first_side.iter_mut()) {
         let (mut f, mut t) = (Vec3::ZERO, Vec3::ZERO);
         for kl in w[0] as usize - k0..w[1] as usize - k0 {
             let b = bond_of[kl];

@@ -48,7 +48,7 @@ fn run_all(s: &Solver, f: ChunkKernel) -> PassBits {
     };
     let st = PairState {
         out: &mut out,
-        first: &mut first,
+        first_side: &mut first,
         shear: &mut shear,
         normal: &mut normal,
         records: &mut recs,

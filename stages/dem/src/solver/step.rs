@@ -333,7 +333,7 @@ impl Solver {
             },
             PairState {
                 out: &mut c.out,
-                first: &mut st.first_side,
+                first_side: &mut st.first_side,
                 shear: &mut c.shear_n,
                 normal: &mut c.normal_n,
                 records: &mut st.bonds.records,

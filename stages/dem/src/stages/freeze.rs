@@ -36,7 +36,7 @@ use crate::solver::bonds::BondStatus;
 use crate::solver::measure::relax;
 use crate::solver::thermal::grow;
 use crate::solver::walls::{Wall, WallShape};
-use crate::solver::{Solver, SolverConfig};
+use crate::solver::{KernelChoice, Solver, SolverConfig};
 use crate::specimen::Specimen;
 use crate::stages::frost;
 pub use crate::stages::transient::TransientReport;
@@ -139,6 +139,10 @@ pub struct FreezeParams {
     /// Local damping α (default 0.7). Range [0, 0.99].
     #[schemars(range(min = 0.0, max = 0.99))]
     pub damping: f64,
+    /// Kernel of the solver's hot loops: `auto` (default: the fastest the
+    /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
+    #[serde(skip_serializing_if = "KernelChoice::is_auto")]
+    pub kernel: KernelChoice,
     /// Transient mode: chamber cooling rate, °C/min (default 1). Range [0.01, 100].
     #[schemars(range(min = 0.01, max = 100.0))]
     pub cooling_rate_c_per_min: f64,
@@ -185,6 +189,7 @@ impl Default for FreezeParams {
             relax_steps: DEFAULT_RELAX_STEPS,
             relax_ratio: DEFAULT_RELAX_RATIO,
             damping: crate::solver::DEFAULT_DAMPING,
+            kernel: KernelChoice::Auto,
             cooling_rate_c_per_min: DEFAULT_COOLING_RATE_C_PER_MIN,
             hold_h: DEFAULT_HOLD_H,
             uniform_threshold_c: DEFAULT_UNIFORM_THRESHOLD_C,
@@ -432,6 +437,7 @@ pub fn freeze(
     let mech = material.mechanisms;
     let mut cfg = SolverConfig::for_particles(&spec.particles);
     cfg.damping = params.damping;
+    cfg.kernel = params.kernel;
     let mut parts = spec.particles.clone();
     for t in parts.temperature_k.iter_mut() {
         *t = params.start_temperature_c + ZERO_C_K;

@@ -136,6 +136,7 @@ pub fn pack(
     ];
     let mut cfg = SolverConfig::for_particles(&parts);
     cfg.skin_m = 0.2 * final_r.iter().sum::<f64>() / final_r.len().max(1) as f64;
+    cfg.kernel = params.kernel;
     cfg.energy_check_interval = 0; // radius growth pumps energy in; damping takes it out
                                    // NOTE: bond-free packing; friction off while packing gives a denser assembly.
     let mut pm = m.clone();

@@ -7,6 +7,7 @@
 use crate::error::{check_range, DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::particles::sphere_volume;
+use crate::solver::KernelChoice;
 use crate::specimen::Cylinder;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -105,6 +106,10 @@ pub struct PackParams {
     /// Radius-expansion steps (default [`DEFAULT_EXPANSION_STEPS`]). Range [100, 1e6].
     #[schemars(range(min = 100, max = 1000000))]
     pub expansion_steps: u64,
+    /// Kernel of the solver's hot loops: `auto` (default: the fastest the
+    /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
+    #[serde(skip_serializing_if = "KernelChoice::is_auto")]
+    pub kernel: KernelChoice,
     /// Material (default: the brief's saturated calibration); ignored when
     /// `material_preset` is given.
     pub material: MaterialParams,
@@ -131,6 +136,7 @@ impl Default for PackParams {
             stress_tolerance: DEFAULT_STRESS_TOLERANCE,
             bond_gap_fraction: DEFAULT_BOND_GAP_FRACTION,
             expansion_steps: DEFAULT_EXPANSION_STEPS,
+            kernel: KernelChoice::Auto,
             material: MaterialParams::default(),
             material_preset: None,
         }

@@ -104,7 +104,6 @@ pub(crate) fn servo(
     let target = params.isotropic_stress_mpa * 1e6;
     let tol = params.stress_tolerance * target;
     let window = (SERVO_WINDOW_TRANSITS * transit_steps(s, cyl.height_m)).max(50);
-    let debug = std::env::var_os("FROSTROCK_DEM_DEBUG").is_some();
     let first = settle_mean_stress(s, v, window, target, 0.0, f64::INFINITY, window)?;
     let band = 0.05 * first.mean_pa.max(target);
     let cap = SERVO_MAX_WINDOWS * window;
@@ -115,12 +114,6 @@ pub(crate) fn servo(
     let mut slope: Option<f64> = None;
     let reached = loop {
         let p = st.mean_pa;
-        if debug {
-            eprintln!(
-                "servo round {rounds} step {} window {window} ln f {x:.5e} p {p:.4e} prev {:.4e} slope {slope:?}",
-                s.state.step, st.previous_pa
-            );
-        }
         if (p - target).abs() <= tol {
             break true;
         }

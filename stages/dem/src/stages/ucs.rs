@@ -18,7 +18,7 @@ use crate::solver::bonds::BondStatus;
 use crate::solver::mass_scaling::MassScaling;
 use crate::solver::measure::relax;
 use crate::solver::walls::{Wall, WallShape};
-use crate::solver::{Crack, Solver, SolverConfig};
+use crate::solver::{Crack, KernelChoice, Solver, SolverConfig};
 use crate::specimen::Specimen;
 use crate::vec3::Vec3;
 use schemars::JsonSchema;
@@ -71,6 +71,10 @@ pub struct UcsParams {
     /// ([`crate::solver::mass_scaling`]). Range [1, 4].
     #[schemars(range(min = 1.0, max = 4.0))]
     pub mass_scaling_gain: f64,
+    /// Kernel of the solver's hot loops: `auto` (default: the fastest the
+    /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
+    #[serde(skip_serializing_if = "KernelChoice::is_auto")]
+    pub kernel: KernelChoice,
     /// Largest accepted platen stress mismatch |σ_top − σ_bottom|/σ before the
     /// peak (default [`DEFAULT_QUASI_STATIC_TOLERANCE`]). Range (0, 1].
     #[schemars(range(min = 0.0, max = 1.0))]
@@ -101,6 +105,7 @@ impl Default for UcsParams {
             damping: crate::solver::DEFAULT_DAMPING,
             density_scale: 1.0,
             mass_scaling_gain: 1.0,
+            kernel: KernelChoice::Auto,
             quasi_static_tolerance: DEFAULT_QUASI_STATIC_TOLERANCE,
             samples: DEFAULT_SAMPLES,
             represented_strain_rate_per_s: None,
@@ -210,13 +215,15 @@ pub struct UcsResult {
     pub notes: Vec<String>,
 }
 
-/// A solver on a specimen with two platens touching its ends.
+/// A solver on a specimen with two platens touching its ends, running
+/// `kernel`.
 pub fn loaded_solver(
     spec: &Specimen,
     material: &MaterialParams,
     damping: f64,
     density_scale: f64,
     mass_scaling_gain: f64,
+    kernel: KernelChoice,
 ) -> Result<(Solver, f64, f64), DemError> {
     let p = &spec.particles;
     let (zlo, zhi) = crate::specimen::body_extent_m(p, &spec.bonds);
@@ -241,6 +248,7 @@ pub fn loaded_solver(
     cfg.damping = damping;
     cfg.mass_scale = density_scale;
     cfg.mass_scaling_gain = mass_scaling_gain;
+    cfg.kernel = kernel;
     let s = Solver::new(
         p.clone(),
         spec.bonds.clone(),
@@ -276,6 +284,7 @@ pub fn ucs(
         params.damping,
         params.density_scale,
         params.mass_scaling_gain,
+        params.kernel,
     )?;
     let mut notes = Vec::new();
     if let Some(r) = params.represented_strain_rate_per_s {

@@ -199,6 +199,33 @@ pub struct DemParams {
     /// Largest relaxation steps before the impact; [0, 1e7], default [`DEFAULT_DEM_RELAX_STEPS`].
     #[schemars(range(min = 0, max = 10000000))]
     pub relax_steps: u64,
+    /// Kernel of the DEM solver's hot loops: `auto` (default), `scalar`,
+    /// `avx2` or `avx512` (the same bits whichever runs).
+    #[serde(skip_serializing_if = "DemKernel::is_auto")]
+    pub kernel: DemKernel,
+}
+
+/// The DEM crate's kernel choices, by name (this crate does not depend on
+/// the DEM).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum DemKernel {
+    /// The fastest the CPU has.
+    #[default]
+    Auto,
+    /// One pair and one particle at a time.
+    Scalar,
+    /// The packet kernel's AVX2 build.
+    Avx2,
+    /// The packet kernel's AVX-512 build.
+    Avx512,
+}
+
+impl DemKernel {
+    /// True for the default, `auto` (left out of the params' JSON).
+    pub fn is_auto(&self) -> bool {
+        *self == DemKernel::Auto
+    }
 }
 
 impl Default for DemParams {
@@ -209,6 +236,7 @@ impl Default for DemParams {
             max_substeps: DEFAULT_DEM_MAX_SUBSTEPS,
             relax_ratio: DEFAULT_DEM_RELAX_RATIO,
             relax_steps: DEFAULT_DEM_RELAX_STEPS,
+            kernel: DemKernel::Auto,
         }
     }
 }
@@ -259,7 +287,7 @@ pub struct ImpactParams {
     /// Numerical resolution.
     pub solver: SolverParams,
     /// Knobs of the `dem` specimen model (damping, time_step_safety,
-    /// max_substeps, relax_ratio, relax_steps); default `None` (the DEM
+    /// max_substeps, relax_ratio, relax_steps, kernel); default `None` (the DEM
     /// defaults). Not serialised when absent, so the params of other models
     /// keep their form.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -466,7 +466,7 @@ impl Row {
 /// Lane l of `a` and `b` as a pair, for each lane, to store with
 /// [`store_pair`].
 #[inline(always)]
-pub fn pairs(a: F4, b: F4) -> [__m128d; 4] {
+pub fn lane_pairs(a: F4, b: F4) -> [__m128d; 4] {
     // SAFETY: see the module note.
     unsafe {
         let lo = _mm256_unpacklo_pd(a.0, b.0); // a0 b0 a2 b2
@@ -480,7 +480,7 @@ pub fn pairs(a: F4, b: F4) -> [__m128d; 4] {
     }
 }
 
-/// Store a pair from [`pairs`] at `p`.
+/// Store a pair from [`lane_pairs`] at `p`.
 ///
 /// # Safety
 /// `p` must be valid for writing two consecutive f64 (no alignment needed).
@@ -490,7 +490,7 @@ pub unsafe fn store_pair(p: *mut f64, v: __m128d) {
     _mm_storeu_pd(p, v)
 }
 
-/// Add a pair from [`pairs`] to the two f64 at `p`, in place.
+/// Add a pair from [`lane_pairs`] to the two f64 at `p`, in place.
 ///
 /// # Safety
 /// `p` must be valid for reading and writing two consecutive f64 (no
@@ -599,7 +599,7 @@ mod tests {
     }
 
     #[test]
-    fn rows_and_pairs_move_lanes_unchanged() {
+    fn rows_and_lane_pairs_move_lanes_unchanged() {
         if !std::arch::is_x86_feature_detected!("avx2") {
             return;
         }
@@ -621,7 +621,7 @@ mod tests {
             unsafe { row.store2_1_1(o, o.add(2), o.add(3)) };
             assert_eq!(out.map(f64::to_bits), want.map(f64::to_bits));
         }
-        let p = pairs(a, d);
+        let p = lane_pairs(a, d);
         for (l, &pl) in p.iter().enumerate() {
             let mut out = [0.0; 2];
             // SAFETY: `out` holds two f64.

@@ -44,7 +44,10 @@ enum Build {
     /// Compiled with AVX2.
     #[cfg(target_arch = "x86_64")]
     Avx2,
-    /// Compiled with AVX2, AVX-512F and AVX-512VL.
+    /// Compiled with AVX2, AVX-512F and AVX-512VL: the same 256-bit source
+    /// with 32 vector registers, so fewer spills (1.045–1.054× the AVX2
+    /// build at 65,004 particles on 2 threads of a Zen 5, medians of
+    /// alternated rounds, `docs/dem-speed.md`).
     #[cfg(target_arch = "x86_64")]
     Avx512,
 }

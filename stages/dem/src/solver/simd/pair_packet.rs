@@ -16,7 +16,7 @@
 //! test in `pairs.rs` proves it on a state with sliding contacts, open
 //! contacts, skipped pairs and breaking bonds).
 
-use super::lanes::{ends_inside, pairs as lane_pairs, rows, Idx4, F4, M4, V4};
+use super::lanes::{ends_inside, lane_pairs, rows, Idx4, F4, M4, V4};
 use super::live::{ChunkLive, ScanInput, INTACT};
 use super::packet_store::{add_first, put_bond, put_contact, put_out};
 use super::prefetch::prefetch;
@@ -300,7 +300,7 @@ struct PairSlots<'a> {
     shear: &'a mut [Vec3],
     normal: &'a mut [f64],
     recs: &'a mut [BondRecord],
-    first: &'a mut [[Vec3; 2]],
+    first_side: &'a mut [[Vec3; 2]],
     pa: usize,
     b0: usize,
 }
@@ -332,7 +332,7 @@ impl PairSlots<'_> {
         };
         let slots = (&mut self.out[k], &mut self.shear[k], &mut self.normal[k]);
         if let Some((fk, tk)) = one_pair(kin, inp, pair, bond, b != NO_BOND, slots, acc) {
-            let fp = &mut self.first[cp.ends[k][0] as usize - self.pa];
+            let fp = &mut self.first_side[cp.ends[k][0] as usize - self.pa];
             fp[0] -= fk;
             fp[1] += tk;
         }
@@ -389,11 +389,11 @@ fn packet_body(
         shear: &mut ch.shear[..np],
         normal: &mut ch.normal[..np],
         recs: &mut *ch.recs,
-        first: &mut ch.first[..pb - pa],
+        first_side: &mut ch.first_side[..pb - pa],
         pa,
         b0,
     };
-    st.first.fill([Vec3::ZERO; 2]);
+    st.first_side.fill([Vec3::ZERO; 2]);
     let none_rec = BondRecord::new(0, 0);
     let sf = inp.shear_fraction;
     let shear_fraction = [sf[0], sf[1], sf[2], 0.0];
@@ -433,7 +433,7 @@ fn packet_body(
         reach_m: inp.reach_m,
     });
     // The bounds of [`ends_inside`]: first particles pa..pb ≤ n, all in u32.
-    let (n, nf) = (kin.x.len(), st.first.len());
+    let (n, nf) = (kin.x.len(), st.first_side.len());
     let narrow = |v: usize| u32::try_from(v).expect("pair pass: over 2^32 particles");
     let (pa32, nf32, n32) = (narrow(pa), narrow(nf), narrow(n));
     assert!(
@@ -615,7 +615,11 @@ fn packet_body(
             unsafe {
                 put_contact(at_mut(st.shear, k), at_mut(st.normal, k), contact[l]);
                 put_out(at_mut(st.out, k), out[l], out_yz[l]);
-                add_first(at_mut(st.first, ii[l] - pa), first_rows[l], first_yz[l]);
+                add_first(
+                    at_mut(st.first_side, ii[l] - pa),
+                    first_rows[l],
+                    first_yz[l],
+                );
             }
         }
     }
