@@ -7,6 +7,7 @@
 //! 2011 §2; Zhang et al., IJRMMS 2000), and what the specimen keeps is
 //! `E_a = E_i - E_r - E_t`, its share `η = E_a/E_i`.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod advise;
 mod balance;

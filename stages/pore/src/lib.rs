@@ -12,6 +12,7 @@
 //! - `pore.import`: [`import_echoes`] with [`EchoImportParams`] → [`EchoTrain`];
 //! - `pore.curve`: [`compare_study`] with [`CurveParams`] → [`FreezingCurve`].
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 // `!(x > 0.0)` is used on purpose: it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 

@@ -2,6 +2,7 @@
 //! signals, three-wave processing with optional dispersion correction, and
 //! (in [`sim`]) simulated impacts that produce the same record.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod rdif;
 pub mod record;
