@@ -14,6 +14,7 @@ mod balance;
 pub mod error;
 pub mod integral;
 pub mod params;
+mod to_peak;
 mod trend;
 
 pub use advise::{advise, AdviseParams, BlastAdvice, DemandModel, StateAdvice, StateInput};
@@ -21,4 +22,5 @@ pub use balance::{balance, EnergyBalance};
 pub use error::{EnergyError, ParamError};
 pub use integral::{cumulative_energy_j, wave_energy_j, IntegrationRule};
 pub use params::{BalanceParams, BalanceWindow, TrendParams};
+pub use to_peak::energy_to_peak;
 pub use trend::{trend, EnergyTrend, LineFit, TrendPoint};
