@@ -1,7 +1,8 @@
 //! Spatial ordering of particles: a Z-order (Morton) renumbering over cells
 //! of about one diameter, so that particles near in space sit near in
 //! memory and the pair loops read their neighbours from cache instead of
-//! main memory (measured at 65,000 particles: see docs/dem-speed.md).
+//! main memory (measured at 65,000 particles: docs/dem-speed.md,
+//! "Particles in Z-order").
 
 use crate::particles::ParticleSet;
 use crate::vec3::Vec3;

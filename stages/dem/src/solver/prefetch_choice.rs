@@ -3,8 +3,9 @@
 //! The second-side prefetch of the integrate pass (`simd::prefetch`) made
 //! that pass 26–35 % faster on some CPUs and 15–21 % slower on a Zen 5,
 //! whose hardware prefetcher follows the gather by itself
-//! (`docs/dem-speed.md`). A prefetch is a hint and never changes a bit, so
-//! the solver may pick it by measurement without touching determinism:
+//! (`docs/dem-speed.md`, "The integrate prefetch chosen by timing"). A
+//! prefetch is a hint and never changes a bit, so the solver may pick it by
+//! measurement without touching determinism:
 //! after [`WARM_STEPS`] steps it alternates the pass with and without the
 //! hint for [`TRIAL_STEPS`] steps each and keeps the setting whose median
 //! pass time is lower. Only the speed depends on the CPU; the state is the

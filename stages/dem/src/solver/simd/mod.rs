@@ -47,7 +47,8 @@ enum Build {
     /// Compiled with AVX2, AVX-512F and AVX-512VL: the same 256-bit source
     /// with 32 vector registers, so fewer spills (1.045–1.054× the AVX2
     /// build at 65,004 particles on 2 threads of a Zen 5, medians of
-    /// alternated rounds, `docs/dem-speed.md`).
+    /// alternated rounds; `docs/dem-speed.md`, "The packet kernel built
+    /// with AVX-512F/VL too").
     #[cfg(target_arch = "x86_64")]
     Avx512,
 }

@@ -7,7 +7,8 @@
 //!
 //! Worth it only when the pass's data does not fit the caches (about 1 kB
 //! a particle). Measured with the same binaries alternated in the same
-//! minutes (`docs/dem-speed.md`):
+//! minutes (`docs/dem-speed.md`, "Software prefetch from 40,000
+//! particles"):
 //! - 65,004 particles: the integrate pass 26–35 % and the pair pass 6–11 %
 //!   faster, the step 1.13× (2 threads) and 1.14× (1 thread);
 //! - 30,002: 1.08× at 1 thread, within the noise at 2 (0.95–1.03×);
