@@ -5,7 +5,7 @@
 use std::sync::{Arc, Mutex};
 
 use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
-use frostrock_dem::solver::PhaseTimes;
+use frostrock_dem::solver::{KernelChoice, PhaseTimes};
 use frostrock_dem::{MaterialParams, Specimen};
 use frostrock_shpb::sim::{self, ImpactError, ImpactParams, ImpactReport};
 
@@ -56,6 +56,7 @@ pub fn dem_impact(
         max_substeps: d.max_substeps,
         relax_ratio: d.relax_ratio,
         relax_steps: d.relax_steps,
+        kernel: kernel_choice(d.kernel),
     };
     bp.validate("dem").map_err(|e| bad(e.to_string()))?;
     let times = Arc::new(Mutex::new(PhaseTimes::default()));
@@ -71,4 +72,15 @@ pub fn dem_impact(
         p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa
     ));
     Ok((r, t))
+}
+
+/// The DEM solver's kernel for the bar's `dem.kernel` name (the shpb crate
+/// spells the DEM's choices without depending on it).
+fn kernel_choice(k: sim::DemKernel) -> KernelChoice {
+    match k {
+        sim::DemKernel::Auto => KernelChoice::Auto,
+        sim::DemKernel::Scalar => KernelChoice::Scalar,
+        sim::DemKernel::Avx2 => KernelChoice::Avx2,
+        sim::DemKernel::Avx512 => KernelChoice::Avx512,
+    }
 }
