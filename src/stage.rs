@@ -10,6 +10,7 @@ use std::any::Any;
 use std::marker::PhantomData;
 use std::sync::Arc;
 
+use frostrock_params::{ParamError, Validate};
 use schemars::JsonSchema;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -265,14 +266,13 @@ pub trait TypedStage: Send + Sync + 'static {
     const INPUTS: &'static [InputSpec];
     /// Whether the seed enters the result.
     const USES_SEED: bool = false;
-    /// Params type (serde with defaults and `deny_unknown_fields`).
-    type Params: DeserializeOwned + Serialize + JsonSchema + Send + Sync;
+    /// Params type (serde with defaults and `deny_unknown_fields`), checked
+    /// by its [`Validate`] impl (its schema's ranges and its rules).
+    type Params: DeserializeOwned + Serialize + JsonSchema + Validate + Send + Sync;
     /// Output artifact type.
     type Output: DeserializeOwned + Serialize + JsonSchema + Clone + Send + Sync + 'static;
     /// Type name of the output artifact (what inputs match against).
     const OUTPUT: &'static str;
-    /// Validate params: (dotted key, message) on failure.
-    fn validate(params: &Self::Params) -> Result<(), (String, String)>;
     /// Files the params name (key, path).
     fn files(_params: &Self::Params) -> Vec<FileParam> {
         Vec::new()
@@ -354,22 +354,19 @@ impl<T: TypedStage> Stage for Adapter<T> {
                 message: clean_serde_message(&inner),
             }
         })?;
-        T::validate(&params).map_err(|(key, message)| ParamIssue {
-            path: key
-                .split('.')
-                .filter(|s| !s.is_empty())
-                .map(str::to_string)
-                .collect(),
-            message,
-        })?;
+        params.validate().map_err(issue)?;
+        let files = T::files(&params);
+        if let Some(f) = files.iter().find(|f| f.path.trim().is_empty()) {
+            return Err(ParamIssue {
+                path: vec![f.key.to_string()],
+                message: "must name the file to read (relative to the pipeline file)".into(),
+            });
+        }
         let canonical = serde_json::to_value(&params).map_err(|e| ParamIssue {
             path: vec![],
             message: e.to_string(),
         })?;
-        Ok(Checked {
-            canonical,
-            files: T::files(&params),
-        })
+        Ok(Checked { canonical, files })
     }
     fn run(
         &self,
@@ -394,6 +391,21 @@ impl<T: TypedStage> Stage for Adapter<T> {
             .filter_map(|(id, a)| a.decode::<T::Output>().ok().map(|o| (id.clone(), o)))
             .collect();
         T::report(&typed)
+    }
+}
+
+/// A [`ParamError`] as a node's param issue: its key (`a.b[2].c`) as the
+/// path `a`, `b`, `2`, `c`.
+fn issue(e: ParamError) -> ParamIssue {
+    let path = e
+        .field
+        .split(['.', '[', ']'])
+        .filter(|s| !s.is_empty())
+        .map(str::to_string)
+        .collect();
+    ParamIssue {
+        path,
+        message: e.message,
     }
 }
 

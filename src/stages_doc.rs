@@ -17,10 +17,16 @@ pub struct ParamDoc {
     pub unit: Option<String>,
     /// Default value.
     pub default: Option<Value>,
-    /// Smallest allowed value.
+    /// Smallest allowed value (of each item, for a list).
     pub minimum: Option<Value>,
-    /// Largest allowed value.
+    /// Whether `minimum` itself is excluded.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub minimum_exclusive: bool,
+    /// Largest allowed value (of each item, for a list).
     pub maximum: Option<Value>,
+    /// Whether `maximum` itself is excluded.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub maximum_exclusive: bool,
     /// Meaning (the field's doc comment).
     pub description: String,
 }
@@ -163,21 +169,35 @@ fn flatten(
             .and_then(Value::as_str)
             .unwrap_or("")
             .replace('\n', " ");
+        // A list's range is its items'.
+        let bounded = match r.get("items") {
+            Some(items) if r.get("minimum").is_none() && r.get("maximum").is_none() => {
+                resolve(items, root)
+            }
+            _ => r,
+        };
+        let (minimum, minimum_exclusive) = bound(bounded, "minimum", "exclusiveMinimum");
+        let (maximum, maximum_exclusive) = bound(bounded, "maximum", "exclusiveMaximum");
         out.push(ParamDoc {
             unit: unit_of(&key),
             r#type: type_of(p, root),
             default: def.cloned(),
-            minimum: r
-                .get("minimum")
-                .or_else(|| r.get("exclusiveMinimum"))
-                .cloned(),
-            maximum: r
-                .get("maximum")
-                .or_else(|| r.get("exclusiveMaximum"))
-                .cloned(),
+            minimum,
+            minimum_exclusive,
+            maximum,
+            maximum_exclusive,
             description: desc,
             key,
         });
+    }
+}
+
+/// A bound of a schema: its value and whether it is exclusive.
+fn bound(s: &Value, inclusive: &str, exclusive: &str) -> (Option<Value>, bool) {
+    match (s.get(inclusive), s.get(exclusive)) {
+        (Some(v), _) => (Some(v.clone()), false),
+        (None, Some(v)) => (Some(v.clone()), true),
+        (None, None) => (None, false),
     }
 }
 
@@ -230,10 +250,18 @@ pub fn text(registry: &Registry) -> String {
         }
         out += &format!("  output: {}\n", s.output_type());
         for p in params(&s.params_schema()) {
+            let (open, close) = (
+                if p.minimum_exclusive { "(" } else { "[" },
+                if p.maximum_exclusive { ")" } else { "]" },
+            );
             let range = match (&p.minimum, &p.maximum) {
-                (Some(a), Some(b)) => format!(" [{a} .. {b}]"),
-                (Some(a), None) => format!(" [>= {a}]"),
-                (None, Some(b)) => format!(" [<= {b}]"),
+                (Some(a), Some(b)) => format!(" {open}{a} .. {b}{close}"),
+                (Some(a), None) => {
+                    format!(" [{} {a}]", if p.minimum_exclusive { ">" } else { ">=" })
+                }
+                (None, Some(b)) => {
+                    format!(" [{} {b}]", if p.maximum_exclusive { "<" } else { "<=" })
+                }
                 _ => String::new(),
             };
             let def = p
@@ -249,4 +277,37 @@ pub fn text(registry: &Registry) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_listing_shows_values_not_rustdoc_placeholders() {
+        let t = text(&Registry::standard());
+        let bad: Vec<&str> = t
+            .lines()
+            .filter(|l| l.contains("[`") || l.contains("`]") || l.contains("DEFAULT_"))
+            .collect();
+        assert!(
+            bad.is_empty(),
+            "{} lines with placeholders:\n{}",
+            bad.len(),
+            bad.join("\n")
+        );
+    }
+
+    #[test]
+    fn open_bounds_and_list_items_show_their_range() {
+        let t = text(&Registry::standard());
+        let line = |key: &str| {
+            t.lines()
+                .find(|l| l.trim_start().starts_with(&format!("{key}:")))
+                .unwrap_or_else(|| panic!("no {key} in the listing"))
+                .to_string()
+        };
+        assert!(line("static_strength_mpa").contains("(0.0 .. 1000.0]"));
+        assert!(line("rule_cut").contains("[0.0 .. 0.9]"));
+    }
 }

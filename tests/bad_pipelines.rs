@@ -85,7 +85,33 @@ fn mistyped_param() {
 
 #[test]
 fn value_out_of_range() {
-    check_bad("range", &format!("{HEAD}[node.signals]\nstage = \"shpb.import\"\nfile = \"data/epoxy02.xlsx\"\n[node.signals.incident_bar]\ndiameter_mm = -20\n"), "diameter_mm", 6, "node.signals.incident_bar.diameter_mm");
+    check_bad("range", &format!("{HEAD}[node.signals]\nstage = \"shpb.import\"\nfile = \"data/epoxy02.xlsx\"\n[node.signals.incident_bar]\ndiameter_mm = -20\n"), "must be in [1, 500], got -20", 6, "node.signals.incident_bar.diameter_mm");
+}
+
+#[test]
+fn value_out_of_range_in_a_list_of_an_enum_variant() {
+    check_bad(
+        "range-list",
+        &format!(
+            "{HEAD}[node.f]\nstage = \"pore.freeze\"\npore_sizes = {{ kind = \"log_normal\", components = [{{ median_radius_um = 1, sigma_ln = 9, volume_weight = 1 }}] }}\n"
+        ),
+        "must be in [0, 5], got 9",
+        4,
+        "node.f.pore_sizes.components.0.sigma_ln",
+    );
+}
+
+#[test]
+fn a_bound_set_by_another_param() {
+    check_bad(
+        "rule",
+        &format!(
+            "{HEAD}[node.f]\nstage = \"pore.freeze\"\n[node.f.film]\nlaw = \"premelting\"\nmin_nm = 3\nmax_nm = 2\n"
+        ),
+        "must be at least min_nm = 3, got 2",
+        7,
+        "node.f.film.max_nm",
+    );
 }
 
 #[test]

@@ -150,8 +150,8 @@ fn bench_dem_rejects_bad_input_with_exit_code_2() {
         (vec!["--packing", &missing], "cannot read"),
         (vec!["--packing", &word], "word.xyzr` line 2"),
         (vec!["--packing", &negative], "negative.xyzr` line 1"),
-        (vec!["--particles", "0"], "--particles: must lie in"),
-        (vec!["--runs", "0"], "--runs: must lie in [1, 1000], got 0"),
+        (vec!["--particles", "0"], "--particles: must be in"),
+        (vec!["--runs", "0"], "--runs: must be in [1, 1000], got 0"),
     ];
     for (extra, expect) in cases {
         let mut args = vec!["bench", "dem", "--steps", "5"];

@@ -113,9 +113,6 @@ impl TypedStage for Advise {
     type Params = AdviseParams;
     type Output = BlastAdvice;
     const OUTPUT: &'static str = "BlastAdvice";
-    fn validate(p: &AdviseParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &AdviseParams, inputs: &Inputs, _: &Ctx) -> Result<BlastAdvice, StageError> {
         let s = states(p, inputs)?;
         energy::advise(p, &s).map_err(|e| StageError::BadInput(e.to_string()))

@@ -11,6 +11,7 @@ use frostrock_dem::{
     self as dem, CalibrateParams, CalibrationResult, DemError, FreezeParams, FrozenSpecimen, Next,
     PackParams, PathPoint, Specimen, Trial, UcsParams, UcsResult,
 };
+use frostrock_params::Validate;
 use frostrock_pore::FreezeState;
 
 use super::notes_block;
@@ -101,9 +102,6 @@ impl TypedStage for Pack {
     type Params = WithOutputs<PackParams>;
     type Output = Specimen;
     const OUTPUT: &'static str = "Specimen";
-    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
-        p.params.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<Specimen, StageError> {
         let mut pp = p.params.clone();
         if let Some(state) = inputs.optional::<FreezeState>("pore")? {
@@ -184,9 +182,6 @@ impl TypedStage for Drain {
     type Params = dem::DrainParams;
     type Output = Specimen;
     const OUTPUT: &'static str = "Specimen";
-    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &Self::Params, inputs: &Inputs, _: &Ctx) -> Result<Specimen, StageError> {
         let spec = inputs.one::<Specimen>("specimen")?;
         let mut pp = p.clone();
@@ -249,9 +244,6 @@ impl TypedStage for Freeze {
     type Params = WithOutputs<FreezeParams>;
     type Output = FrozenSpecimen;
     const OUTPUT: &'static str = "FrozenSpecimen";
-    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
-        p.params.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(w: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<FrozenSpecimen, StageError> {
         let spec = inputs.one::<Specimen>("specimen")?;
         let mut p = w.params.clone();
@@ -377,9 +369,6 @@ impl TypedStage for Ucs {
     type Params = WithOutputs<UcsParams>;
     type Output = UcsResult;
     const OUTPUT: &'static str = "UcsResult";
-    fn validate(p: &Self::Params) -> Result<(), (String, String)> {
-        p.params.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &Self::Params, inputs: &Inputs, ctx: &Ctx) -> Result<UcsResult, StageError> {
         let spec = specimen_input(inputs, "specimen")?;
         let mut params = p.params.clone();
@@ -518,9 +507,6 @@ impl TypedStage for Calibrate {
     type Params = CalibrateParams;
     type Output = CalibrationResult;
     const OUTPUT: &'static str = "CalibrationResult";
-    fn validate(p: &CalibrateParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(
         p: &CalibrateParams,
         inputs: &Inputs,

@@ -27,9 +27,6 @@ impl TypedStage for Balance {
     type Params = BalanceParams;
     type Output = EnergyBalance;
     const OUTPUT: &'static str = "EnergyBalance";
-    fn validate(p: &BalanceParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &BalanceParams, inputs: &Inputs, _: &Ctx) -> Result<EnergyBalance, StageError> {
         let t = inputs.one::<ProcessedTest>("test")?;
         energy::balance(p, &t).map_err(|e| StageError::BadInput(format!("{}: {e}", t.source)))
@@ -143,9 +140,6 @@ impl TypedStage for Trend {
     type Params = TrendParams;
     type Output = EnergyTrend;
     const OUTPUT: &'static str = "EnergyTrend";
-    fn validate(p: &TrendParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &TrendParams, inputs: &Inputs, _: &Ctx) -> Result<EnergyTrend, StageError> {
         let tests: Vec<(String, EnergyBalance)> = inputs
             .many::<EnergyBalance>("tests")?

@@ -41,9 +41,6 @@ impl TypedStage for Freeze {
     type Params = FreezeParams;
     type Output = FreezeState;
     const OUTPUT: &'static str = "FreezeState";
-    fn validate(p: &FreezeParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &FreezeParams, inputs: &Inputs, _: &Ctx) -> Result<FreezeState, StageError> {
         let t2 = inputs.optional::<T2Spectrum>("t2_spectrum")?;
         pore::freeze(p, t2.as_deref()).map_err(bad)
@@ -125,9 +122,6 @@ impl TypedStage for Nmr {
     type Params = NmrParams;
     type Output = NmrSimulation;
     const OUTPUT: &'static str = "NmrSimulation";
-    fn validate(p: &NmrParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &NmrParams, inputs: &Inputs, ctx: &Ctx) -> Result<NmrSimulation, StageError> {
         let s = inputs.one::<FreezeState>("state")?;
         pore::nmr(p, &s, ctx.seed).map_err(bad)
@@ -164,15 +158,6 @@ impl TypedStage for Import {
     type Params = EchoImportParams;
     type Output = EchoTrain;
     const OUTPUT: &'static str = "EchoTrain";
-    fn validate(p: &EchoImportParams) -> Result<(), (String, String)> {
-        if p.file.trim().is_empty() {
-            return Err((
-                "file".into(),
-                "`file` must name the echo-train file (relative to the pipeline file)".into(),
-            ));
-        }
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn files(p: &EchoImportParams) -> Vec<FileParam> {
         vec![FileParam {
             key: "file",
@@ -208,9 +193,6 @@ impl TypedStage for Invert {
     type Params = InvertParams;
     type Output = T2Spectrum;
     const OUTPUT: &'static str = "T2Spectrum";
-    fn validate(p: &InvertParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &InvertParams, inputs: &Inputs, _: &Ctx) -> Result<T2Spectrum, StageError> {
         let echoes = match inputs.type_of("echoes") {
             Some("NmrSimulation") => {
@@ -323,15 +305,6 @@ impl TypedStage for Curve {
     type Params = CurveParams;
     type Output = FreezingCurve;
     const OUTPUT: &'static str = "FreezingCurve";
-    fn validate(p: &CurveParams) -> Result<(), (String, String)> {
-        pore::error::check_range(
-            "reference_temperature_c",
-            p.reference_temperature_c,
-            -100.0,
-            100.0,
-        )
-        .map_err(|e| (e.field, e.message))
-    }
     fn run(p: &CurveParams, inputs: &Inputs, _: &Ctx) -> Result<FreezingCurve, StageError> {
         let states: Vec<FreezeState> = inputs
             .many::<FreezeState>("states")?

@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use frostrock_params::Validate;
 use frostrock_shpb::signal::{self, ImportParams};
 use frostrock_shpb::sim::{self, ImpactReport};
 use frostrock_shpb::BarRecord;
@@ -27,15 +28,6 @@ impl TypedStage for Import {
     type Params = ImportParams;
     type Output = BarRecord;
     const OUTPUT: &'static str = "BarRecord";
-    fn validate(p: &ImportParams) -> Result<(), (String, String)> {
-        if p.file.trim().is_empty() {
-            return Err((
-                "file".into(),
-                "`file` must name the data file (relative to the pipeline file)".into(),
-            ));
-        }
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn files(p: &ImportParams) -> Vec<FileParam> {
         vec![FileParam {
             key: "file",
@@ -172,9 +164,6 @@ impl TypedStage for Process {
     type Params = signal::ProcessParams;
     type Output = signal::ProcessedTest;
     const OUTPUT: &'static str = "ProcessedTest";
-    fn validate(p: &signal::ProcessParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(
         p: &signal::ProcessParams,
         inputs: &Inputs,
@@ -371,9 +360,6 @@ impl TypedStage for Impact {
     type Params = sim::ImpactParams;
     type Output = ImpactReport;
     const OUTPUT: &'static str = "ImpactReport";
-    fn validate(p: &sim::ImpactParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &sim::ImpactParams, inputs: &Inputs, ctx: &Ctx) -> Result<ImpactReport, StageError> {
         let mut p = p.clone();
         if let Some(u) = inputs.optional::<frostrock_dem::UcsResult>("static_test")? {
@@ -525,7 +511,7 @@ fn dem_impact(
         None => spec.material.clone(),
     };
     material
-        .validate("dem_material")
+        .validate_at("dem_material")
         .map_err(|e| bad(format!("dem material: {e}")))?;
     let g = bar_geometry(&spec)
         .ok_or_else(|| bad("dem_specimen: the specimen has no particles".into()))?;
@@ -546,7 +532,7 @@ fn dem_impact(
         relax_ratio: d.relax_ratio,
         relax_steps: d.relax_steps,
     };
-    bp.validate("dem").map_err(|e| bad(e.to_string()))?;
+    bp.validate_at("dem").map_err(|e| bad(e.to_string()))?;
     let times = Arc::new(std::sync::Mutex::new(
         frostrock_dem::solver::PhaseTimes::default(),
     ));

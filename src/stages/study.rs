@@ -64,9 +64,6 @@ impl TypedStage for Rdif {
     type Params = RdifParams;
     type Output = RdifResult;
     const OUTPUT: &'static str = "RdifResult";
-    fn validate(p: &RdifParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &RdifParams, inputs: &Inputs, _: &Ctx) -> Result<RdifResult, StageError> {
         let (sigma_s, source) = static_strength(p, inputs)?;
         let tests: Vec<(String, ProcessedTest)> = inputs

@@ -26,6 +26,7 @@ use std::sync::Arc;
 
 use frostrock_dem::UcsResult;
 use frostrock_energy::{self as energy, BalanceParams};
+use frostrock_params::Validate;
 use frostrock_shpb::signal::ProcessedTest;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -51,6 +52,8 @@ pub struct FidelityParams {
     /// Energy balance of each bar level (same params as `energy.balance`).
     pub energy: BalanceParams,
 }
+
+impl Validate for FidelityParams {}
 
 /// One compared quantity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -243,11 +246,6 @@ impl TypedStage for Fidelity {
     type Params = FidelityParams;
     type Output = FidelityStudy;
     const OUTPUT: &'static str = "FidelityStudy";
-    fn validate(p: &FidelityParams) -> Result<(), (String, String)> {
-        p.energy
-            .validate()
-            .map_err(|e| (format!("energy.{}", e.field), e.message))
-    }
     fn run(p: &FidelityParams, inputs: &Inputs, _: &Ctx) -> Result<FidelityStudy, StageError> {
         let mut bar = Vec::new();
         for s in BAR_SLOTS {

@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -19,12 +20,13 @@ pub struct Number {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ConstParams {
-    /// The value, in [-1e6, 1e6].
+    /// The value.
     #[schemars(range(min = -1e6, max = 1e6))]
     pub value: f64,
     /// A label (free text).
     pub label: String,
 }
+impl Validate for ConstParams {}
 
 /// Emits its value.
 pub struct Const;
@@ -36,15 +38,6 @@ impl TypedStage for Const {
     type Params = ConstParams;
     type Output = Number;
     const OUTPUT: &'static str = "Number";
-    fn validate(p: &ConstParams) -> Result<(), (String, String)> {
-        if !(-1e6..=1e6).contains(&p.value) {
-            return Err((
-                "value".into(),
-                format!("must be in [-1e6, 1e6], got {}", p.value),
-            ));
-        }
-        Ok(())
-    }
     fn run(p: &ConstParams, _: &Inputs, _: &Ctx) -> Result<Number, StageError> {
         Ok(Number { value: p.value })
     }
@@ -59,6 +52,7 @@ pub struct ScaleParams {
     /// Fail on purpose.
     pub fail: bool,
 }
+impl Validate for ScaleParams {}
 impl Default for ScaleParams {
     fn default() -> Self {
         ScaleParams {
@@ -84,9 +78,6 @@ impl TypedStage for Scale {
     type Params = ScaleParams;
     type Output = Number;
     const OUTPUT: &'static str = "Number";
-    fn validate(_: &ScaleParams) -> Result<(), (String, String)> {
-        Ok(())
-    }
     fn run(p: &ScaleParams, inputs: &Inputs, _: &Ctx) -> Result<Number, StageError> {
         if p.fail {
             return Err(StageError::Failed("asked to fail".into()));
@@ -101,6 +92,7 @@ impl TypedStage for Scale {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct SumParams {}
+impl Validate for SumParams {}
 
 /// Labels and sum of a fan-in.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -127,9 +119,6 @@ impl TypedStage for SumStage {
     type Params = SumParams;
     type Output = Sum;
     const OUTPUT: &'static str = "Sum";
-    fn validate(_: &SumParams) -> Result<(), (String, String)> {
-        Ok(())
-    }
     fn run(_: &SumParams, inputs: &Inputs, _: &Ctx) -> Result<Sum, StageError> {
         let xs = inputs.many::<Number>("xs")?;
         Ok(Sum {

@@ -26,6 +26,7 @@ use std::borrow::Cow;
 use std::fmt;
 use std::marker::PhantomData;
 
+use frostrock_params::{ParamError, Validate};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::de::{self, DeserializeSeed, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -197,6 +198,13 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Filter<'_, A> {
     }
     fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, A::Error> {
         self.map.next_value_seed(seed)
+    }
+}
+
+/// The stage's params are checked; the output choices are valid once read.
+impl<P: Validate> Validate for WithOutputs<P> {
+    fn validate_at(&self, at: &str) -> Result<(), ParamError> {
+        self.params.validate_at(at)
     }
 }
 

@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use frostrock_dem::{CalibrationResult, UcsResult};
 use frostrock_energy::{BlastAdvice, EnergyBalance, EnergyTrend};
+use frostrock_params::{check_not_blank, ParamError, Validate};
 use frostrock_pore::{FreezeState, FreezingCurve};
 use frostrock_shpb::rdif::RdifResult;
 use frostrock_shpb::signal::ProcessedTest;
@@ -25,12 +26,26 @@ use crate::stages::blast::{energy_to_peak, label_value};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SummaryParams {
-    /// Label key of the temperature axis (default `temperature_c`).
+    /// Label key of the temperature axis.
     pub temperature_key: String,
-    /// Label key of the water axis (default `water`).
+    /// Label key of the water axis.
     pub water_key: String,
-    /// Label key of the gas pressure axis (default `gas_pressure_mpa`).
+    /// Label key of the gas pressure axis.
     pub pressure_key: String,
+}
+
+impl Validate for SummaryParams {
+    /// The label keys are named.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        check_not_blank(
+            at,
+            [
+                ("temperature_key", self.temperature_key.as_str()),
+                ("water_key", &self.water_key),
+                ("pressure_key", &self.pressure_key),
+            ],
+        )
+    }
 }
 
 impl Default for SummaryParams {
@@ -304,18 +319,6 @@ impl TypedStage for Summary {
     type Params = SummaryParams;
     type Output = StudySummary;
     const OUTPUT: &'static str = "StudySummary";
-    fn validate(p: &SummaryParams) -> Result<(), (String, String)> {
-        for (k, v) in [
-            ("temperature_key", &p.temperature_key),
-            ("water_key", &p.water_key),
-            ("pressure_key", &p.pressure_key),
-        ] {
-            if v.trim().is_empty() {
-                return Err((k.into(), "must not be empty".into()));
-            }
-        }
-        Ok(())
-    }
     fn run(p: &SummaryParams, inputs: &Inputs, _: &Ctx) -> Result<StudySummary, StageError> {
         build(p, inputs)
     }

@@ -4,7 +4,7 @@
 //! R times from the same start; the report gives the median run, every
 //! run's rate, and a digest of the final state that every run must share.
 
-use crate::error::{check_range, DemError, ParamError};
+use crate::error::DemError;
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
 use crate::solver::bonds::BondRecord;
@@ -13,6 +13,7 @@ use crate::specimen::{Cylinder, PackReport, Specimen};
 use crate::stages::pack::{pack, PackParams};
 use crate::stages::ucs::loaded_solver;
 use crate::vec3::Vec3;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -30,16 +31,16 @@ pub const PACKING_BOND_FACTOR: f64 = 1.01;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct BenchParams {
-    /// Target particle count (ignored with a packing). Range [100, 1e7].
+    /// Target particle count (ignored with a packing).
     #[schemars(range(min = 100, max = 10000000))]
     pub particles: u64,
-    /// Timed steps. Range [1, 1e8].
+    /// Timed steps.
     #[schemars(range(min = 1, max = 100000000))]
     pub steps: u64,
-    /// Axial strain rate of the platens during the timed steps, 1/s. Range [0, 100].
+    /// Axial strain rate of the platens during the timed steps, 1/s.
     #[schemars(range(min = 0.0, max = 100.0))]
     pub strain_rate_per_s: f64,
-    /// Timed runs, each from the same start (the specimen built once). Range [1, 1000].
+    /// Timed runs, each from the same start (the specimen built once).
     #[schemars(range(min = 1, max = 1000))]
     pub runs: u64,
 }
@@ -55,30 +56,7 @@ impl Default for BenchParams {
     }
 }
 
-impl BenchParams {
-    /// Check the ranges.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        if !(100..=10_000_000).contains(&self.particles) {
-            return Err(ParamError::new(
-                "particles",
-                format!("must lie in [100, 10000000], got {}", self.particles),
-            ));
-        }
-        if !(1..=100_000_000).contains(&self.steps) {
-            return Err(ParamError::new(
-                "steps",
-                format!("must lie in [1, 100000000], got {}", self.steps),
-            ));
-        }
-        if !(1..=1000).contains(&self.runs) {
-            return Err(ParamError::new(
-                "runs",
-                format!("must lie in [1, 1000], got {}", self.runs),
-            ));
-        }
-        check_range("strain_rate_per_s", self.strain_rate_per_s, 0.0, 100.0)
-    }
-}
+impl Validate for BenchParams {}
 
 /// What the benchmark measured. The timing fields are the median run's: the
 /// runs ranked by wall time, the middle one (of an even count, the faster

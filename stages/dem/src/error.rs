@@ -1,39 +1,10 @@
-//! Error types: [`ParamError`] for a bad parameter, [`DemError`] for
-//! everything a DEM stage can fail with (bad input, an unstable run).
+//! Error types: [`ParamError`] (the params kit's) for a bad parameter,
+//! [`DemError`] for everything a DEM stage can fail with (bad input, an
+//! unstable run).
 
 use thiserror::Error;
 
-/// A parameter outside its allowed range, or two parameters that contradict
-/// each other. `field` is the TOML key (dotted for nested tables).
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("parameter `{field}`: {message}")]
-pub struct ParamError {
-    /// The TOML key, e.g. `material.rock_rock.bond_modulus_gpa`.
-    pub field: String,
-    /// What is wrong, with the allowed range and the value given.
-    pub message: String,
-}
-
-impl ParamError {
-    /// Build an error for `field`.
-    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        ParamError {
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-}
-
-/// Check that `value` is finite and within `[min, max]`, naming `field`.
-pub fn check_range(field: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
-    if !value.is_finite() || value < min || value > max {
-        return Err(ParamError::new(
-            field,
-            format!("must lie in [{min}, {max}], got {value}"),
-        ));
-    }
-    Ok(())
-}
+pub use frostrock_params::ParamError;
 
 /// Why a run was stopped as unstable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -15,7 +15,6 @@
 //!   (60 MPa bonds of the brief), freezing only stiffens the water contacts
 //!   towards ice; no weakening, no ice bonds, no rate law.
 
-use crate::error::{check_range, ParamError};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -74,36 +73,30 @@ pub const DEFAULT_ICE_BRITTLE_RATE_PER_S: f64 = 0.5;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct IceParams {
-    /// Uniaxial compressive strength of ice at −10 °C, quasi-static, MPa:
-    /// the tensile strength and cohesion of water-water ice bonds there
-    /// (0.01 to 1000). Default [`DEFAULT_ICE_STRENGTH_MPA`].
+    /// Uniaxial compressive strength of ice at −10 °C, quasi-static, MPa: the tensile strength and
+    /// cohesion of water-water ice bonds there.
     #[schemars(range(min = 0.01, max = 1000.0))]
     pub strength_mpa: f64,
-    /// Exponent p of the temperature law (θ/10 K)^p, θ = −T (0 to 3).
-    /// Default [`DEFAULT_ICE_TEMPERATURE_EXPONENT`].
+    /// Exponent p of the temperature law (θ/10 K)^p, θ = −T.
     #[schemars(range(min = 0.0, max = 3.0))]
     pub temperature_exponent: f64,
-    /// Rock–ice adhesion at −10 °C, MPa: the tensile strength and cohesion
-    /// of rock-water ice bonds, linear in θ (zero at 0 °C), at most the
-    /// ice's own strength (0 to 1000). Default [`DEFAULT_ADHESION_MPA`].
+    /// Rock–ice adhesion at −10 °C, MPa: the tensile strength and cohesion of rock-water ice bonds,
+    /// linear in θ (zero at 0 °C), at most the ice's own strength.
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub adhesion_mpa: f64,
-    /// Ice-bond radius multiplier λ̄_ice; the bond radius is
-    /// λ̄_ice·√f·min(R1, R2), so its area follows the ice fraction f
-    /// (0.01 to 2). Default [`DEFAULT_ICE_BOND_RADIUS_MULTIPLIER`].
+    /// Ice-bond radius multiplier λ̄_ice; the bond radius is λ̄_ice·√f·min(R1, R2), so its area
+    /// follows the ice fraction f.
     #[schemars(range(min = 0.01, max = 2.0))]
     pub bond_radius_multiplier: f64,
-    /// Friction angle of ice bonds, degrees: τ̄_c = c̄ − σ̄·tan φ̄ (0 to 89).
-    /// Default 45° (the rock bonds' of the brief, so that the bond set maps
-    /// to macro strength as the rock's does).
+    /// Friction angle of ice bonds, degrees: τ̄_c = c̄ − σ̄·tan φ̄; by default
+    /// the rock bonds' of the brief, so that the bond set maps to macro
+    /// strength as the rock's does.
     #[schemars(range(min = 0.0, max = 89.0))]
     pub bond_friction_angle_deg: f64,
-    /// Exponent m of the rate law of ice and adhesion, (ε̇/ε̇_b)^m (0 to 1).
-    /// Default [`DEFAULT_ICE_RATE_EXPONENT`].
+    /// Exponent m of the rate law of ice and adhesion, (ε̇/ε̇_b)^m.
     #[schemars(range(min = 0.0, max = 1.0))]
     pub rate_exponent: f64,
-    /// ε̇_b of that law, 1/s (1e-9 to 1e6). Default
-    /// [`DEFAULT_ICE_BRITTLE_RATE_PER_S`].
+    /// ε̇_b of that law, 1/s.
     #[schemars(range(min = 1e-9, max = 1e6))]
     pub brittle_rate_per_s: f64,
 }
@@ -123,33 +116,6 @@ impl Default for IceParams {
 }
 
 impl IceParams {
-    /// Check every range; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("strength_mpa"), self.strength_mpa, 0.01, 1000.0)?;
-        check_range(
-            &f("temperature_exponent"),
-            self.temperature_exponent,
-            0.0,
-            3.0,
-        )?;
-        check_range(&f("adhesion_mpa"), self.adhesion_mpa, 0.0, 1000.0)?;
-        check_range(
-            &f("bond_radius_multiplier"),
-            self.bond_radius_multiplier,
-            0.01,
-            2.0,
-        )?;
-        check_range(
-            &f("bond_friction_angle_deg"),
-            self.bond_friction_angle_deg,
-            0.0,
-            89.0,
-        )?;
-        check_range(&f("rate_exponent"), self.rate_exponent, 0.0, 1.0)?;
-        check_range(&f("brittle_rate_per_s"), self.brittle_rate_per_s, 1e-9, 1e6)
-    }
-
     /// Strength of ice at `temperature_c`, quasi-static, Pa:
     /// σ(−10 °C)·(θ/10 K)^p, θ = max(0, −T); 0 at and above 0 °C.
     pub fn ice_strength_pa(&self, temperature_c: f64) -> f64 {
@@ -188,7 +154,7 @@ pub enum WeakeningLaw {
     /// saturation, the form of Hawkins & McConnell 1992 (Q. J. Eng. Geol.
     /// 25, 115: σ = a·e^(−b·w) + c).
     Exponential {
-        /// b, 1 (0.01 to 100).
+        /// b, 1.
         #[schemars(range(min = 0.01, max = 100.0))]
         rate: f64,
     },
@@ -200,12 +166,12 @@ pub enum WeakeningLaw {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct WaterWeakening {
-    /// w: the strength multiplier at full liquid saturation (0.01 to 1;
-    /// 1 = no weakening). `dem.calibrate` with `vary =
+    /// w: the strength multiplier at full liquid saturation (1 = no
+    /// weakening). `dem.calibrate` with `vary =
     /// "water_weakening"` fits it to the saturated state at 20 °C.
     #[schemars(range(min = 0.01, max = 1.0))]
     pub factor: f64,
-    /// χ(S_l). Default linear.
+    /// χ(S_l).
     pub law: WeakeningLaw,
 }
 
@@ -219,15 +185,6 @@ impl Default for WaterWeakening {
 }
 
 impl WaterWeakening {
-    /// Check every range; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_range(&format!("{prefix}.factor"), self.factor, 0.01, 1.0)?;
-        if let WeakeningLaw::Exponential { rate } = self.law {
-            check_range(&format!("{prefix}.law.rate"), rate, 0.01, 100.0)?;
-        }
-        Ok(())
-    }
-
     /// The rock-bond strength multiplier at liquid saturation `s_l` ∈ [0, 1].
     pub fn multiplier(&self, s_l: f64) -> f64 {
         let s = s_l.clamp(0.0, 1.0);
@@ -260,13 +217,10 @@ pub struct RateLaw {
     /// Whether strengths depend on the strain rate (the `study` reading
     /// has none).
     pub enabled: bool,
-    /// Stress-corrosion index n of the rock bonds: strength ×
-    /// (ε̇/ε̇₀)^(1/(n+1)) above ε̇₀ (1 to 1e6). Default
-    /// [`DEFAULT_STRESS_CORROSION_INDEX`].
+    /// Stress-corrosion index n of the rock bonds: strength × (ε̇/ε̇₀)^(1/(n+1)) above ε̇₀.
     #[schemars(range(min = 1.0, max = 1e6))]
     pub stress_corrosion_index: f64,
-    /// ε̇₀, 1/s: the rate the static calibration stands for (1e-12 to 1e3).
-    /// Default [`DEFAULT_RATE_REFERENCE_PER_S`].
+    /// ε̇₀, 1/s: the rate the static calibration stands for.
     #[schemars(range(min = 1e-12, max = 1e3))]
     pub reference_strain_rate_per_s: f64,
 }
@@ -282,22 +236,6 @@ impl Default for RateLaw {
 }
 
 impl RateLaw {
-    /// Check every range; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_range(
-            &format!("{prefix}.stress_corrosion_index"),
-            self.stress_corrosion_index,
-            1.0,
-            1e6,
-        )?;
-        check_range(
-            &format!("{prefix}.reference_strain_rate_per_s"),
-            self.reference_strain_rate_per_s,
-            1e-12,
-            1e3,
-        )
-    }
-
     /// Rate factor of rock-bond strength at `rate_per_s`:
     /// (ε̇/ε̇₀)^(1/(n+1)) above ε̇₀, 1 below (and when disabled).
     pub fn rock_factor(&self, rate_per_s: f64) -> f64 {
@@ -323,7 +261,7 @@ pub struct Mechanisms {
     /// it, up to the sustained ice pressure (`dem.freeze`'s `physical`
     /// growth law).
     pub frost_growth: bool,
-    /// Bond strengths follow the strain rate ([`RateLaw`], when enabled).
+    /// Bond strengths follow the strain rate (the `rate` law, when enabled).
     pub rate_dependence: bool,
 }
 

@@ -21,6 +21,7 @@ pub mod vec3;
 pub mod vtk;
 
 pub use error::{DemError, InstabilityCause, ParamError};
+pub use frostrock_params::Validate;
 pub use material::{MaterialParams, PairParams, PhaseParams};
 pub use particles::{PairKind, ParticleId, ParticleSet, Phase};
 pub use vec3::Vec3;

@@ -5,9 +5,9 @@
 //! Users give moduli in GPa and strengths in MPa; [`PairTable`] holds the SI
 //! values the solver uses, derived once.
 
-use crate::error::{check_range, ParamError};
 use crate::ice::{BondState, IceMechanics, IceParams, Mechanisms, RateLaw, WaterWeakening};
 use crate::particles::PairKind;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -68,36 +68,35 @@ pub const DEFAULT_ICE_HEAT_CAPACITY: f64 = 2050.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PairParams {
-    /// Linear contact effective modulus E_c, GPa: k_n = E_c·π·r̄²/(R1+R2), r̄ = min(R1,R2)
-    /// (PFC5 linear model deformability). Range (0, 1000].
-    #[schemars(range(min = 0.0, max = 1000.0))]
+    /// Linear contact effective modulus E_c, GPa: k_n = E_c·π·r̄²/(R1+R2), r̄ = min(R1,R2) (PFC5
+    /// linear model deformability).
+    #[schemars(range(min = 1e-6, max = 1000.0))]
     pub contact_modulus_gpa: f64,
-    /// Contact normal-to-shear stiffness ratio k_n/k_s. Range [0.1, 10].
+    /// Contact normal-to-shear stiffness ratio k_n/k_s.
     #[schemars(range(min = 0.1, max = 10.0))]
     pub contact_stiffness_ratio: f64,
-    /// Contact Coulomb friction coefficient μ. Range [0, 10].
+    /// Contact Coulomb friction coefficient μ.
     #[schemars(range(min = 0.0, max = 10.0))]
     pub friction_coefficient: f64,
     /// Whether neighbours of this pair type are bonded at packing.
     pub bonded: bool,
     /// Parallel-bond modulus Ē_c, GPa: k̄_n = Ē_c/(R1+R2) (stress per displacement).
-    /// Range (0, 1000].
-    #[schemars(range(min = 0.0, max = 1000.0))]
+    #[schemars(range(min = 1e-6, max = 1000.0))]
     pub bond_modulus_gpa: f64,
-    /// Bond normal-to-shear stiffness ratio k̄_n/k̄_s. Range [0.1, 10].
+    /// Bond normal-to-shear stiffness ratio k̄_n/k̄_s.
     #[schemars(range(min = 0.1, max = 10.0))]
     pub bond_stiffness_ratio: f64,
-    /// Bond tensile strength σ̄_c, MPa. Range (0, 10000].
-    #[schemars(range(min = 0.0, max = 10000.0))]
+    /// Bond tensile strength σ̄_c, MPa.
+    #[schemars(range(min = 1e-9, max = 10000.0))]
     pub bond_tensile_strength_mpa: f64,
-    /// Bond cohesion c̄, MPa. Range (0, 10000].
-    #[schemars(range(min = 0.0, max = 10000.0))]
+    /// Bond cohesion c̄, MPa.
+    #[schemars(range(min = 1e-9, max = 10000.0))]
     pub bond_cohesion_mpa: f64,
-    /// Bond friction angle φ̄, degrees: τ̄_c = c̄ − σ̄·tan φ̄. Range [0, 89].
+    /// Bond friction angle φ̄, degrees: τ̄_c = c̄ − σ̄·tan φ̄.
     #[schemars(range(min = 0.0, max = 89.0))]
     pub bond_friction_angle_deg: f64,
-    /// Bond radius multiplier λ̄: R̄ = λ̄·min(R1,R2). Range (0, 2].
-    #[schemars(range(min = 0.0, max = 2.0))]
+    /// Bond radius multiplier λ̄: R̄ = λ̄·min(R1,R2).
+    #[schemars(range(min = 1e-3, max = 2.0))]
     pub bond_radius_multiplier: f64,
 }
 
@@ -122,92 +121,24 @@ impl PairParams {
             bond_radius_multiplier: DEFAULT_BOND_RADIUS_MULTIPLIER,
         }
     }
-
-    fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(
-            &f("contact_modulus_gpa"),
-            self.contact_modulus_gpa,
-            1e-6,
-            1000.0,
-        )?;
-        check_range(
-            &f("contact_stiffness_ratio"),
-            self.contact_stiffness_ratio,
-            0.1,
-            10.0,
-        )?;
-        check_range(
-            &f("friction_coefficient"),
-            self.friction_coefficient,
-            0.0,
-            10.0,
-        )?;
-        check_range(&f("bond_modulus_gpa"), self.bond_modulus_gpa, 1e-6, 1000.0)?;
-        check_range(
-            &f("bond_stiffness_ratio"),
-            self.bond_stiffness_ratio,
-            0.1,
-            10.0,
-        )?;
-        check_range(
-            &f("bond_tensile_strength_mpa"),
-            self.bond_tensile_strength_mpa,
-            1e-9,
-            1e4,
-        )?;
-        check_range(&f("bond_cohesion_mpa"), self.bond_cohesion_mpa, 1e-9, 1e4)?;
-        check_range(
-            &f("bond_friction_angle_deg"),
-            self.bond_friction_angle_deg,
-            0.0,
-            89.0,
-        )?;
-        check_range(
-            &f("bond_radius_multiplier"),
-            self.bond_radius_multiplier,
-            1e-3,
-            2.0,
-        )
-    }
 }
 
 /// Density and thermal properties of one phase (water carries liquid and ice values).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseParams {
-    /// Particle density, kg/m³. Range [100, 20000].
+    /// Particle density, kg/m³.
     #[schemars(range(min = 100.0, max = 20000.0))]
     pub density_kg_m3: f64,
-    /// Linear thermal expansion coefficient α, 1/K (liquid for water). Range [0, 1e-2].
+    /// Linear thermal expansion coefficient α, 1/K (liquid for water).
     #[schemars(range(min = 0.0, max = 0.01))]
     pub expansion_per_k: f64,
-    /// Conductivity k, W/(m·K) (liquid for water). Range (0, 1000].
-    #[schemars(range(min = 0.0, max = 1000.0))]
+    /// Conductivity k, W/(m·K) (liquid for water).
+    #[schemars(range(min = 1e-6, max = 1000.0))]
     pub conductivity_w_per_m_k: f64,
-    /// Specific heat c, J/(kg·K) (liquid for water). Range (0, 1e5].
-    #[schemars(range(min = 0.0, max = 100000.0))]
+    /// Specific heat c, J/(kg·K) (liquid for water).
+    #[schemars(range(min = 1e-3, max = 100000.0))]
     pub heat_capacity_j_per_kg_k: f64,
-}
-
-impl PhaseParams {
-    fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("density_kg_m3"), self.density_kg_m3, 100.0, 20000.0)?;
-        check_range(&f("expansion_per_k"), self.expansion_per_k, 0.0, 1e-2)?;
-        check_range(
-            &f("conductivity_w_per_m_k"),
-            self.conductivity_w_per_m_k,
-            1e-6,
-            1000.0,
-        )?;
-        check_range(
-            &f("heat_capacity_j_per_kg_k"),
-            self.heat_capacity_j_per_kg_k,
-            1e-3,
-            1e5,
-        )
-    }
 }
 
 /// All material parameters of the bonded-particle model.
@@ -220,14 +151,12 @@ pub struct MaterialParams {
     pub rock_water: PairParams,
     /// Water-water pair.
     pub water_water: PairParams,
-    /// Moment-contribution factor β̄ in σ̄ = F̄n/Ā + β̄·|M̄b|·R̄/Ī (default
-    /// [`DEFAULT_MOMENT_CONTRIBUTION`]). Range [0, 1].
+    /// Moment-contribution factor β̄ in σ̄ = F̄n/Ā + β̄·|M̄b|·R̄/Ī.
     #[schemars(range(min = 0.0, max = 1.0))]
     pub moment_contribution: f64,
-    /// Ice Young's modulus, GPa: the contact modulus of water pairs moves
-    /// linearly from its liquid value to this with the ice fraction
-    /// (default [`DEFAULT_ICE_MODULUS_GPA`]). Range (0, 100].
-    #[schemars(range(min = 0.0, max = 100.0))]
+    /// Ice Young's modulus, GPa: the contact modulus of water pairs moves linearly from its liquid
+    /// value to this with the ice fraction.
+    #[schemars(range(min = 1e-6, max = 100.0))]
     pub ice_modulus_gpa: f64,
     /// Rock phase.
     pub rock: PhaseParams,
@@ -372,34 +301,10 @@ impl MaterialParams {
             PairKind::WaterWater => &mut self.water_water,
         }
     }
-
-    /// Check every range; `prefix` is the TOML table holding this struct.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        self.rock_rock.validate(&format!("{prefix}.rock_rock"))?;
-        self.rock_water.validate(&format!("{prefix}.rock_water"))?;
-        self.water_water
-            .validate(&format!("{prefix}.water_water"))?;
-        check_range(
-            &format!("{prefix}.moment_contribution"),
-            self.moment_contribution,
-            0.0,
-            1.0,
-        )?;
-        check_range(
-            &format!("{prefix}.ice_modulus_gpa"),
-            self.ice_modulus_gpa,
-            1e-6,
-            100.0,
-        )?;
-        self.rock.validate(&format!("{prefix}.rock"))?;
-        self.water.validate(&format!("{prefix}.water"))?;
-        self.ice.validate(&format!("{prefix}.ice"))?;
-        self.ice_bonds.validate(&format!("{prefix}.ice_bonds"))?;
-        self.water_weakening
-            .validate(&format!("{prefix}.water_weakening"))?;
-        self.rate.validate(&format!("{prefix}.rate"))
-    }
 }
+
+/// Every rule of the material is a range of its schema.
+impl Validate for MaterialParams {}
 
 /// SI values of one pair type, as the solver uses them.
 #[derive(Debug, Clone, Copy, PartialEq)]

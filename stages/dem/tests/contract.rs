@@ -1,7 +1,7 @@
 //! The stage contract: defaults validate, params round-trip through JSON and
 //! reject unknown keys, schemas generate.
 
-use frostrock_dem::{BenchParams, CalibrateParams, FreezeParams, PackParams, UcsParams};
+use frostrock_dem::{BenchParams, CalibrateParams, FreezeParams, PackParams, UcsParams, Validate};
 
 #[test]
 fn defaults_validate_and_round_trip() {

@@ -1,6 +1,6 @@
 //! `dem.pack`: counts, fit rule, packing quality, determinism.
 
-use frostrock_dem::{pack, DemError, PackParams, Phase, RadiusPolicy};
+use frostrock_dem::{pack, DemError, PackParams, Phase, RadiusPolicy, Validate};
 
 fn small() -> PackParams {
     PackParams {

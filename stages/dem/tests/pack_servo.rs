@@ -7,6 +7,7 @@ mod common;
 use common::{particles, solver};
 use frostrock_dem::solver::contacts::contact_normal_stiffness;
 use frostrock_dem::solver::measure::{affine_mean_stress_pa, affine_strain_for, mean_stress_pa};
+use frostrock_dem::Validate;
 use frostrock_dem::{pack, MaterialParams, PackParams, Phase, Vec3};
 
 /// Two rock spheres of radius r overlapping by δ, no friction.

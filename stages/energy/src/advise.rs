@@ -39,6 +39,7 @@
 //! reference's side of the threshold).
 
 use crate::error::{EnergyError, ParamError};
+use frostrock_params::{check_not_blank, key, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -71,23 +72,25 @@ pub enum DemandModel {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AdviseParams {
-    /// Reference temperature, °C (default [`DEFAULT_REFERENCE_TEMPERATURE_C`]). Range [−100, 100].
+    /// Reference temperature, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub reference_temperature_c: f64,
-    /// Reference water state (default [`DEFAULT_REFERENCE_WATER`]).
+    /// Reference water state.
     pub reference_water: String,
-    /// Demand model (default `energy_to_peak`).
+    /// Demand model.
     pub demand: DemandModel,
-    /// Rule-of-thumb threshold, °C (default [`DEFAULT_THRESHOLD_C`]). Range [−100, 100].
+    /// Rule-of-thumb threshold, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub threshold_c: f64,
-    /// Rule: cut below the threshold, fraction [low, high] (default [`DEFAULT_RULE_CUT`]). Range [0, 0.9].
+    /// Rule: cut below the threshold, fraction `[low, high]`, low ≤ high.
+    #[schemars(inner(range(min = 0.0, max = 0.9)))]
     pub rule_cut: [f64; 2],
-    /// Rule: raise above the threshold, fraction [low, high] (default [`DEFAULT_RULE_RAISE`]). Range [0, 2].
+    /// Rule: raise above the threshold, fraction `[low, high]`, low ≤ high.
+    #[schemars(inner(range(min = 0.0, max = 2.0)))]
     pub rule_raise: [f64; 2],
-    /// Key of the temperature in the input labels (default `temperature_c`).
+    /// Key of the temperature in the input labels.
     pub temperature_key: String,
-    /// Key of the water state in the input labels (default `water`).
+    /// Key of the water state in the input labels.
     pub water_key: String,
 }
 
@@ -106,48 +109,30 @@ impl Default for AdviseParams {
     }
 }
 
-fn range(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(ParamError {
-            field: field.into(),
-            message: format!("must be in [{lo}, {hi}], got {v}"),
-        })
+impl Validate for AdviseParams {
+    /// Each rule range ordered (low ≤ high) and the label keys and
+    /// reference water named.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        for (name, r) in [("rule_cut", self.rule_cut), ("rule_raise", self.rule_raise)] {
+            if r[1] < r[0] {
+                return Err(ParamError::new(
+                    key(at, &format!("{name}[1]")),
+                    format!("must be at least {name}[0] = {}, got {}", r[0], r[1]),
+                ));
+            }
+        }
+        check_not_blank(
+            at,
+            [
+                ("reference_water", self.reference_water.as_str()),
+                ("temperature_key", &self.temperature_key),
+                ("water_key", &self.water_key),
+            ],
+        )
     }
 }
 
 impl AdviseParams {
-    /// Check every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        range(
-            "reference_temperature_c",
-            self.reference_temperature_c,
-            -100.0,
-            100.0,
-        )?;
-        range("threshold_c", self.threshold_c, -100.0, 100.0)?;
-        for (name, r, hi) in [
-            ("rule_cut", self.rule_cut, 0.9),
-            ("rule_raise", self.rule_raise, 2.0),
-        ] {
-            range(&format!("{name}[0]"), r[0], 0.0, hi)?;
-            range(&format!("{name}[1]"), r[1], r[0], hi)?;
-        }
-        for (name, v) in [
-            ("reference_water", &self.reference_water),
-            ("temperature_key", &self.temperature_key),
-            ("water_key", &self.water_key),
-        ] {
-            if v.trim().is_empty() {
-                return Err(ParamError {
-                    field: name.into(),
-                    message: "must not be empty".into(),
-                });
-            }
-        }
-        Ok(())
-    }
     /// The rule's charge factor at a temperature, relative to a design at the threshold: [low, high].
     pub fn rule_factor(&self, temperature_c: f64) -> [f64; 2] {
         if temperature_c < self.threshold_c {

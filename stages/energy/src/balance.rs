@@ -4,6 +4,7 @@
 use crate::error::EnergyError;
 use crate::integral::{cumulative_energy_j, IntegrationRule};
 use crate::params::{BalanceParams, BalanceWindow};
+use frostrock_params::Validate;
 use frostrock_shpb::signal::ProcessedTest;
 use frostrock_shpb::BarProps;
 use schemars::JsonSchema;

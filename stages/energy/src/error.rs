@@ -2,21 +2,13 @@
 
 use thiserror::Error;
 
-/// A parameter out of its allowed range; `field` is the TOML key.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("{field}: {message}")]
-pub struct ParamError {
-    /// TOML key of the parameter.
-    pub field: String,
-    /// What is wrong, with the allowed range and the value given.
-    pub message: String,
-}
+pub use frostrock_params::ParamError;
 
 /// Why an energy balance or trend could not be computed.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum EnergyError {
     /// A parameter is out of range.
-    #[error("invalid parameter {0}")]
+    #[error(transparent)]
     Param(#[from] ParamError),
     /// The processed test cannot be integrated (empty, ragged or non-finite pulses, bad bars).
     #[error("bad processed test: {0}")]

@@ -18,6 +18,7 @@ mod trend;
 pub use advise::{advise, AdviseParams, BlastAdvice, DemandModel, StateAdvice, StateInput};
 pub use balance::{balance, EnergyBalance};
 pub use error::{EnergyError, ParamError};
+pub use frostrock_params::Validate;
 pub use integral::{cumulative_energy_j, wave_energy_j, IntegrationRule};
 pub use params::{BalanceParams, BalanceWindow, TrendParams};
 pub use trend::{trend, EnergyTrend, LineFit, TrendPoint};

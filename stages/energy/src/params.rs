@@ -1,7 +1,7 @@
 //! Parameters of `energy.balance` and `energy.trend`.
 
-use crate::error::ParamError;
 use crate::integral::IntegrationRule;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -28,9 +28,9 @@ pub enum BalanceWindow {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct BalanceParams {
-    /// Integration window (default [`DEFAULT_BALANCE_WINDOW`]).
+    /// Integration window.
     pub window: BalanceWindow,
-    /// Integration rule (default [`DEFAULT_INTEGRATION_RULE`]; see [`crate::integral`]).
+    /// Integration rule.
     pub rule: IntegrationRule,
 }
 
@@ -43,19 +43,15 @@ impl Default for BalanceParams {
     }
 }
 
-impl BalanceParams {
-    /// Every field is an enum, so every deserialised value is valid.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        Ok(())
-    }
-}
+/// Every field is an enum, so every deserialised value is valid.
+impl Validate for BalanceParams {}
 
 /// Parameters of `energy.trend`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrendParams {
-    /// Fit `y = b·E_i` (no intercept) instead of `y = a + b·E_i` (default
-    /// [`DEFAULT_THROUGH_ORIGIN`]). R² is `1 - SS_res/SS_tot` about the mean either way.
+    /// Fit `y = b·E_i` (no intercept) instead of `y = a + b·E_i`. R² is
+    /// `1 - SS_res/SS_tot` about the mean either way.
     pub through_origin: bool,
 }
 
@@ -67,9 +63,5 @@ impl Default for TrendParams {
     }
 }
 
-impl TrendParams {
-    /// No numeric fields: always valid.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        Ok(())
-    }
-}
+/// No numeric fields: always valid.
+impl Validate for TrendParams {}

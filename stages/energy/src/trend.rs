@@ -4,6 +4,7 @@
 use crate::balance::EnergyBalance;
 use crate::error::EnergyError;
 use crate::params::TrendParams;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 

@@ -1,6 +1,6 @@
 //! blast.advise against hand-computed charge factors.
 
-use frostrock_energy::{advise, AdviseParams, DemandModel, StateInput};
+use frostrock_energy::{advise, AdviseParams, DemandModel, StateInput, Validate};
 
 fn state(
     label: &str,

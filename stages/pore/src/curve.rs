@@ -7,9 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::anderson_tice::unfrozen_gravimetric;
 use crate::constants::{celsius_to_kelvin, WATER_DENSITY_KG_M3};
-use crate::error::{check_range, PoreError};
+use crate::error::PoreError;
 use crate::freeze::FreezeState;
 use crate::spectrum::{PeakClasses, T2Spectrum};
+use frostrock_params::Validate;
 
 /// One row of a study's NMR table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -51,10 +52,9 @@ pub const DEFAULT_CURVE_REFERENCE_C: f64 = 20.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CurveParams {
-    /// Rows to compare with. Default: the study's Table 2.
+    /// Rows to compare with (by default the study's Table 2).
     pub study: Vec<StudyRow>,
-    /// Temperature whose area is the reference of the change, °C (−100 to
-    /// 100). Default [`DEFAULT_CURVE_REFERENCE_C`].
+    /// Temperature whose area is the reference of the change, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub reference_temperature_c: f64,
 }
@@ -67,6 +67,8 @@ impl Default for CurveParams {
         }
     }
 }
+
+impl Validate for CurveParams {}
 
 /// Predicted against reported at one temperature.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -140,12 +142,7 @@ pub fn compare_study(
     states: &[FreezeState],
     spectra: &[T2Spectrum],
 ) -> Result<FreezingCurve, PoreError> {
-    check_range(
-        "reference_temperature_c",
-        params.reference_temperature_c,
-        -100.0,
-        100.0,
-    )?;
+    params.validate()?;
     if states.is_empty() {
         return Err(PoreError::input("states", "no freeze states to summarise"));
     }

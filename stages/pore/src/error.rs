@@ -1,29 +1,11 @@
-//! Error types of the pore stages: [`ParamError`] for a parameter out of its
-//! range (naming the TOML key), [`PoreError`] for everything a stage can
-//! refuse, including parse errors that name the file and line.
+//! Error types of the pore stages: [`ParamError`] (the params kit's) for a
+//! parameter out of its range (naming the TOML key), [`PoreError`] for
+//! everything a stage can refuse, including parse errors that name the file
+//! and line.
 
 use thiserror::Error;
 
-/// A parameter outside its allowed range, or two parameters that cannot
-/// coexist. `field` is the TOML key (dotted for nested tables).
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("parameter `{field}`: {message}")]
-pub struct ParamError {
-    /// TOML key of the offending parameter, e.g. `rock.porosity`.
-    pub field: String,
-    /// What is wrong: the allowed range and the value given.
-    pub message: String,
-}
-
-impl ParamError {
-    /// Builds an error for `field` with `message`.
-    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-}
+pub use frostrock_params::ParamError;
 
 /// Everything a pore stage can refuse.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -67,27 +49,4 @@ impl PoreError {
             message: message.into(),
         }
     }
-}
-
-/// Checks that `value` is finite and inside `[min, max]`; the error names
-/// `field`, the range and the value.
-pub fn check_range(field: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
-    if !value.is_finite() || value < min || value > max {
-        return Err(ParamError::new(
-            field,
-            format!("must be in [{min}, {max}], got {value}"),
-        ));
-    }
-    Ok(())
-}
-
-/// Checks that `value` is finite and inside `(min, max]` (open below).
-pub fn check_range_open_min(field: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
-    if !value.is_finite() || value <= min || value > max {
-        return Err(ParamError::new(
-            field,
-            format!("must be in ({min}, {max}], got {value}"),
-        ));
-    }
-    Ok(())
 }

@@ -25,7 +25,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::anderson_tice::unfrozen_gravimetric;
 use crate::constants::WATER_DENSITY_KG_M3;
-use crate::error::{check_range, ParamError};
+use crate::error::ParamError;
+use frostrock_params::{key, Validate};
 
 /// Default premelted-film thickness at 1 K undercooling, nm (see the module doc).
 pub const DEFAULT_THICKNESS_AT_1K_NM: f64 = 1.54;
@@ -40,15 +41,15 @@ pub const DEFAULT_MAX_FILM_NM: f64 = 5.0;
 pub enum FilmLaw {
     /// h = clamp(h₁·ΔT^(−1/3), min, max) (Dash, Rempel & Wettlaufer 2006).
     Premelting {
-        /// Thickness at 1 K undercooling h₁, nm (0.01 to 100).
+        /// Thickness at 1 K undercooling h₁, nm.
         #[serde(default = "default_h1")]
         #[schemars(range(min = 0.01, max = 100.0))]
         thickness_at_1k_nm: f64,
-        /// Floor, nm (0 to 10).
+        /// Floor, nm.
         #[serde(default = "default_min")]
         #[schemars(range(min = 0.0, max = 10.0))]
         min_nm: f64,
-        /// Ceiling, nm (≥ the floor, at most 100).
+        /// Ceiling, nm, at least the floor.
         #[serde(default = "default_max")]
         #[schemars(range(min = 0.0, max = 100.0))]
         max_nm: f64,
@@ -57,7 +58,7 @@ pub enum FilmLaw {
     Fixed,
     /// h = w_u(S, θ)/(ρ_w·S) of Anderson & Tice (1972), capped at `max_nm`.
     AndersonTice {
-        /// Ceiling, nm (0.01 to 100).
+        /// Ceiling, nm.
         #[serde(default = "default_max")]
         #[schemars(range(min = 0.01, max = 100.0))]
         max_nm: f64,
@@ -84,31 +85,22 @@ impl Default for FilmLaw {
     }
 }
 
-impl FilmLaw {
-    /// Checks ranges; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        match *self {
-            FilmLaw::Premelting {
-                thickness_at_1k_nm,
-                min_nm,
-                max_nm,
-            } => {
-                check_range(
-                    &format!("{prefix}.thickness_at_1k_nm"),
-                    thickness_at_1k_nm,
-                    0.01,
-                    100.0,
-                )?;
-                check_range(&format!("{prefix}.min_nm"), min_nm, 0.0, 10.0)?;
-                check_range(&format!("{prefix}.max_nm"), max_nm, min_nm, 100.0)
-            }
-            FilmLaw::Fixed => Ok(()),
-            FilmLaw::AndersonTice { max_nm } => {
-                check_range(&format!("{prefix}.max_nm"), max_nm, 0.01, 100.0)
+impl Validate for FilmLaw {
+    /// The premelting ceiling at least its floor.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        if let FilmLaw::Premelting { min_nm, max_nm, .. } = *self {
+            if max_nm < min_nm {
+                return Err(ParamError::new(
+                    key(at, "max_nm"),
+                    format!("must be at least min_nm = {min_nm}, got {max_nm}"),
+                ));
             }
         }
+        Ok(())
     }
+}
 
+impl FilmLaw {
     /// Film thickness at `undercooling_k` below the melting point of the
     /// pore solution, m. `fixed_m` is δ (used by `fixed`), `surface_m2_kg`
     /// the specific surface (used by `anderson_tice`). At no undercooling
@@ -190,6 +182,6 @@ mod tests {
             min_nm: 2.0,
             max_nm: 1.0,
         };
-        assert_eq!(bad.validate("film").unwrap_err().field, "film.max_nm");
+        assert_eq!(bad.validate_at("film").unwrap_err().field, "film.max_nm");
     }
 }

@@ -31,7 +31,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{freezing_volume_growth, WATER_DENSITY_KG_M3};
-use crate::error::{check_range, ParamError, PoreError};
+use crate::error::{ParamError, PoreError};
 use crate::film::FilmLaw;
 use crate::gibbs_thomson::{FreezePath, GibbsThomsonParams, DEFAULT_FREEZE_PATH};
 use crate::pressure::{ice_pressure, ConfinementParams, IcePressure};
@@ -43,6 +43,7 @@ use crate::salinity::{depression_k, molality_of};
 use crate::spectrum::T2Spectrum;
 use crate::surface::{SurfaceParams, SurfaceState};
 use crate::water::{RockParams, WaterState, DEFAULT_WATER_STATE};
+use frostrock_params::{key, Validate};
 
 /// Default temperature, °C (the study's coldest state).
 pub const DEFAULT_TEMPERATURE_C: f64 = -20.0;
@@ -58,29 +59,25 @@ pub struct FreezeParams {
     /// Rock porosity and density.
     pub rock: RockParams,
     /// Pore sizes: a log-normal mixture, or `from_t2` a T2 spectrum input.
-    /// Default [`default_pore_sizes`].
     pub pore_sizes: PoreSizes,
-    /// Pore shape (S/V and film geometry). Default [`DEFAULT_PORE_SHAPE`].
+    /// Pore shape (S/V and film geometry).
     pub pore_shape: PoreShape,
-    /// Water state. Default [`DEFAULT_WATER_STATE`].
+    /// Water state.
     pub water: WaterState,
-    /// Temperature, °C (−100 to 100). Default [`DEFAULT_TEMPERATURE_C`].
+    /// Temperature, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub temperature_c: f64,
-    /// Freezing (cooled from above 0 °C) or thawing (warmed from fully
-    /// frozen). Default [`DEFAULT_FREEZE_PATH`].
+    /// Freezing (cooled from above 0 °C) or thawing (warmed from fully frozen).
     pub path: FreezePath,
     /// Gibbs-Thomson constants and the non-freezing layer δ (the film of
     /// the `fixed` film law).
     pub gibbs_thomson: GibbsThomsonParams,
-    /// How the liquid film on the surfaces thins with cooling. Default
-    /// premelting ([`FilmLaw::default`]).
+    /// How the liquid film on the surfaces thins with cooling.
     pub film: FilmLaw,
     /// The rock's surface beyond the pore walls (clay or a measured specific
-    /// surface). Default: the pore walls only.
+    /// surface); none given: the pore walls only.
     pub surface: SurfaceParams,
-    /// NaCl dissolved in the pore water, g per kg of water (0 to 300).
-    /// Default 0.
+    /// NaCl dissolved in the pore water, g per kg of water.
     #[schemars(range(min = 0.0, max = 300.0))]
     pub salinity_g_per_kg: f64,
     /// Stiffness and strength of the confinement the ice presses against.
@@ -105,20 +102,18 @@ impl Default for FreezeParams {
     }
 }
 
-impl FreezeParams {
-    /// Checks every range and the water state against the pores.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        self.rock.validate("rock")?;
-        self.pore_sizes.validate("pore_sizes")?;
+impl Validate for FreezeParams {
+    /// The water state against the pores, the pore sizes', film's and
+    /// surface's rules.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        self.pore_sizes.rules(&key(at, "pore_sizes"))?;
         self.water.degree_of_saturation(&self.rock)?;
-        check_range("temperature_c", self.temperature_c, -100.0, 100.0)?;
-        self.gibbs_thomson.validate("gibbs_thomson")?;
-        self.film.validate("film")?;
-        self.surface.validate("surface")?;
-        check_range("salinity_g_per_kg", self.salinity_g_per_kg, 0.0, 300.0)?;
-        self.confinement.validate("confinement")?;
-        Ok(())
+        self.film.rules(&key(at, "film"))?;
+        self.surface.rules(&key(at, "surface"))
     }
+}
+
+impl FreezeParams {
     /// Temperature in K.
     pub fn temperature_k(&self) -> f64 {
         crate::constants::celsius_to_kelvin(self.temperature_c)

@@ -22,8 +22,6 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_range, ParamError};
-
 /// K of the freezing branch, K·nm (Brun et al. 1977, water, cylinders).
 pub const DEFAULT_K_FREEZING_K_NM: f64 = 64.67;
 /// K of the melting branch, K·nm (Brun et al. 1977, water, cylinders).
@@ -48,16 +46,13 @@ pub const DEFAULT_FREEZE_PATH: FreezePath = FreezePath::Freezing;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct GibbsThomsonParams {
-    /// K of the freezing branch, K·nm (1 to 500). Default
-    /// [`DEFAULT_K_FREEZING_K_NM`].
+    /// K of the freezing branch, K·nm.
     #[schemars(range(min = 1.0, max = 500.0))]
     pub k_freezing_k_nm: f64,
-    /// K of the melting branch, K·nm (1 to 500). Default
-    /// [`DEFAULT_K_MELTING_K_NM`].
+    /// K of the melting branch, K·nm.
     #[schemars(range(min = 1.0, max = 500.0))]
     pub k_melting_k_nm: f64,
-    /// Non-freezing layer δ (also the liquid film left on the walls of a
-    /// frozen pore), nm (0 to 10). Default [`DEFAULT_NONFREEZING_LAYER_NM`].
+    /// Non-freezing layer δ (also the liquid film left on the walls of a frozen pore), nm.
     #[schemars(range(min = 0.0, max = 10.0))]
     pub nonfreezing_layer_nm: f64,
 }
@@ -73,28 +68,6 @@ impl Default for GibbsThomsonParams {
 }
 
 impl GibbsThomsonParams {
-    /// Checks ranges; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_range(
-            &format!("{prefix}.k_freezing_k_nm"),
-            self.k_freezing_k_nm,
-            1.0,
-            500.0,
-        )?;
-        check_range(
-            &format!("{prefix}.k_melting_k_nm"),
-            self.k_melting_k_nm,
-            1.0,
-            500.0,
-        )?;
-        check_range(
-            &format!("{prefix}.nonfreezing_layer_nm"),
-            self.nonfreezing_layer_nm,
-            0.0,
-            10.0,
-        )
-    }
-
     /// δ in m.
     pub fn nonfreezing_layer_m(&self) -> f64 {
         self.nonfreezing_layer_nm * 1e-9

@@ -38,6 +38,7 @@ pub use echo::EchoTrain;
 pub use error::{ParamError, PoreError};
 pub use film::FilmLaw;
 pub use freeze::{freeze, FreezeParams, FreezeState, SalinityState};
+pub use frostrock_params::Validate;
 pub use gibbs_thomson::{FreezePath, GibbsThomsonParams};
 pub use import::{
     import_csv, import_echoes, import_geospec, import_t2_csv, EchoFormat, EchoImportParams,

@@ -25,9 +25,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::constants::{celsius_to_kelvin, PROTON_GYROMAGNETIC_RAD_S_T};
 use crate::echo::EchoTrain;
-use crate::error::{check_range, check_range_open_min, ParamError, PoreError};
+use crate::error::{ParamError, PoreError};
 use crate::freeze::FreezeState;
 use crate::spectrum::{spectrum_stats, T2Spectrum};
+use frostrock_params::{check_range, Validate};
 
 /// Echo spacing of the study's instrument, ms.
 pub const DEFAULT_ECHO_TIME_MS: f64 = 0.2;
@@ -51,13 +52,14 @@ pub const DEFAULT_DIFFUSIVITY_M2_S: f64 = 2.3e-9;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiffusionParams {
-    /// Self-diffusion coefficient D, m²/s (0 to 1e-7).
+    /// Self-diffusion coefficient D, m²/s.
     #[schemars(range(min = 0.0, max = 1e-7))]
     pub diffusivity_m2_s: f64,
-    /// Gradient G, T/m (0 to 100).
+    /// Gradient G, T/m.
     #[schemars(range(min = 0.0, max = 100.0))]
     pub gradient_t_m: f64,
-    /// Gyromagnetic ratio γ, rad/(s·T). Default: the proton's.
+    /// Gyromagnetic ratio γ, rad/(s·T) (the default is the proton's).
+    #[schemars(range(min = 1e6, max = 1e9))]
     pub gyromagnetic_rad_s_t: f64,
 }
 
@@ -75,29 +77,26 @@ impl Default for DiffusionParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct NmrParams {
-    /// Echo spacing TE, ms (0.01 to 100). Default [`DEFAULT_ECHO_TIME_MS`].
+    /// Echo spacing TE, ms.
     #[schemars(range(min = 0.01, max = 100.0))]
     pub echo_time_ms: f64,
-    /// Number of echoes (1 to 1,000,000). Default [`DEFAULT_ECHO_COUNT`].
+    /// Number of echoes.
     #[schemars(range(min = 1, max = 1_000_000))]
     pub echo_count: usize,
-    /// Bulk-water T2, s (0.01 to 100). Default [`DEFAULT_T2_BULK_S`].
+    /// Bulk-water T2, s.
     #[schemars(range(min = 0.01, max = 100.0))]
     pub t2_bulk_s: f64,
-    /// Surface relaxivity ρ2, µm/s (0 to 1000). Default
-    /// [`DEFAULT_RELAXIVITY_UM_S`].
+    /// Surface relaxivity ρ2, µm/s.
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub relaxivity_um_s: f64,
     /// Diffusion in a gradient; absent = none.
     pub diffusion: Option<DiffusionParams>,
-    /// Apply the Curie law T_ref/T to the signal. Default true.
+    /// Apply the Curie law T_ref/T to the signal.
     pub curie_law: bool,
-    /// Reference temperature of the amplitude calibration, °C (−100 to
-    /// 100). Default [`DEFAULT_REFERENCE_TEMPERATURE_C`].
+    /// Reference temperature of the amplitude calibration, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub reference_temperature_c: f64,
-    /// SNR of the saturated rock at T_ref, σ = n/SNR (0.1 to 1e12). Default
-    /// [`DEFAULT_SNR`].
+    /// SNR of the saturated rock at T_ref, σ = n/SNR.
     #[schemars(range(min = 0.1, max = 1e12))]
     pub snr: f64,
 }
@@ -117,37 +116,9 @@ impl Default for NmrParams {
     }
 }
 
+impl Validate for NmrParams {}
+
 impl NmrParams {
-    /// Checks every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("echo_time_ms", self.echo_time_ms, 0.01, 100.0)?;
-        if !(1..=1_000_000).contains(&self.echo_count) {
-            return Err(ParamError::new(
-                "echo_count",
-                format!("must be in [1, 1000000], got {}", self.echo_count),
-            ));
-        }
-        check_range("t2_bulk_s", self.t2_bulk_s, 0.01, 100.0)?;
-        check_range("relaxivity_um_s", self.relaxivity_um_s, 0.0, 1000.0)?;
-        check_range(
-            "reference_temperature_c",
-            self.reference_temperature_c,
-            -100.0,
-            100.0,
-        )?;
-        check_range_open_min("snr", self.snr, 0.1 - 1e-15, 1e12)?;
-        if let Some(d) = &self.diffusion {
-            check_range("diffusion.diffusivity_m2_s", d.diffusivity_m2_s, 0.0, 1e-7)?;
-            check_range("diffusion.gradient_t_m", d.gradient_t_m, 0.0, 100.0)?;
-            check_range(
-                "diffusion.gyromagnetic_rad_s_t",
-                d.gyromagnetic_rad_s_t,
-                1e6,
-                1e9,
-            )?;
-        }
-        Ok(())
-    }
     /// Echo spacing, s.
     pub fn echo_time_s(&self) -> f64 {
         self.echo_time_ms * 1e-3

@@ -27,7 +27,6 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{clapeyron_slope_pa_per_k, freezing_volume_growth, ICE_BULK_MODULUS_PA};
-use crate::error::{check_range, ParamError};
 
 /// Bulk modulus of liquid water, Pa (2.2 GPa near 0 °C; CRC Handbook).
 pub const WATER_BULK_MODULUS_PA: f64 = 2.2e9;
@@ -42,12 +41,10 @@ pub const DEFAULT_CONFINEMENT_STRENGTH_MPA: f64 = 4.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ConfinementParams {
-    /// Pore stiffness K_c = dp/dε_pore, GPa (0.01 to 100). Default
-    /// [`DEFAULT_CONFINEMENT_STIFFNESS_GPA`].
+    /// Pore stiffness K_c = dp/dε_pore, GPa.
     #[schemars(range(min = 0.01, max = 100.0))]
     pub stiffness_gpa: f64,
-    /// Tensile strength of the pore walls, MPa (0 to 1000). Default
-    /// [`DEFAULT_CONFINEMENT_STRENGTH_MPA`].
+    /// Tensile strength of the pore walls, MPa.
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub strength_mpa: f64,
 }
@@ -58,24 +55,6 @@ impl Default for ConfinementParams {
             stiffness_gpa: DEFAULT_CONFINEMENT_STIFFNESS_GPA,
             strength_mpa: DEFAULT_CONFINEMENT_STRENGTH_MPA,
         }
-    }
-}
-
-impl ConfinementParams {
-    /// Checks ranges; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_range(
-            &format!("{prefix}.stiffness_gpa"),
-            self.stiffness_gpa,
-            0.01,
-            100.0,
-        )?;
-        check_range(
-            &format!("{prefix}.strength_mpa"),
-            self.strength_mpa,
-            0.0,
-            1000.0,
-        )
     }
 }
 

@@ -6,8 +6,9 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_range, ParamError, PoreError};
+use crate::error::{ParamError, PoreError};
 use crate::spectrum::T2Spectrum;
+use frostrock_params::key;
 
 /// Idealised pore shape: sets the surface-to-volume ratio S/V = a/r and the
 /// volume of a wall film.
@@ -55,14 +56,14 @@ pub const DEFAULT_PORE_SHAPE: PoreShape = PoreShape::Cylinder;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LogNormalComponent {
-    /// Median pore radius, µm (1e-4 to 1e4).
+    /// Median pore radius, µm.
     #[schemars(range(min = 1e-4, max = 1e4))]
     pub median_radius_um: f64,
-    /// Standard deviation of ln(radius), 1 (0 to 5; 0 = one pore size).
+    /// Standard deviation of ln(radius), 1 (0 = one pore size).
     #[schemars(range(min = 0.0, max = 5.0))]
     pub sigma_ln: f64,
-    /// Share of the pore volume in this component, 1 (> 0; normalised over
-    /// the mixture).
+    /// Share of the pore volume in this component, 1 (normalised over the
+    /// mixture; the weights must not all be 0).
     #[schemars(range(min = 0.0, max = 1e6))]
     pub volume_weight: f64,
 }
@@ -75,8 +76,9 @@ pub enum PoreSizes {
     LogNormal {
         /// The components (at least one).
         components: Vec<LogNormalComponent>,
-        /// Number of radius bins of the discretisation (16 to 4096).
+        /// Number of radius bins of the discretisation.
         #[serde(default = "default_radius_bins")]
+        #[schemars(range(min = 16, max = 4096))]
         radius_bins: usize,
     },
     /// From a T2 spectrum input (a `pore.invert` output): each T2 bin is a
@@ -84,9 +86,11 @@ pub enum PoreSizes {
     /// share the bin's amplitude share (Kleinberg 1996, Magn. Reson.
     /// Imaging 14, 761: fast-diffusion limit 1/T2 = 1/T2,b + ρ2·S/V).
     FromT2 {
-        /// Surface relaxivity ρ2, µm/s (0.1 to 1000).
+        /// Surface relaxivity ρ2, µm/s.
+        #[schemars(range(min = 0.1, max = 1000.0))]
         relaxivity_um_s: f64,
-        /// Bulk-water T2 of the measurement, s (0.01 to 100).
+        /// Bulk-water T2 of the measurement, s.
+        #[schemars(range(min = 0.01, max = 100.0))]
         t2_bulk_s: f64,
     },
 }
@@ -126,59 +130,24 @@ pub fn default_pore_sizes() -> PoreSizes {
 }
 
 impl PoreSizes {
-    /// Checks ranges; `prefix` is the TOML key of this table.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        match self {
-            PoreSizes::LogNormal {
-                components,
-                radius_bins,
-            } => {
-                if components.is_empty() {
-                    return Err(ParamError::new(
-                        format!("{prefix}.components"),
-                        "needs at least one component",
-                    ));
-                }
-                if !(16..=4096).contains(radius_bins) {
-                    return Err(ParamError::new(
-                        format!("{prefix}.radius_bins"),
-                        format!("must be in [16, 4096], got {radius_bins}"),
-                    ));
-                }
-                let mut total = 0.0;
-                for (i, c) in components.iter().enumerate() {
-                    let f = format!("{prefix}.components[{i}]");
-                    check_range(
-                        &format!("{f}.median_radius_um"),
-                        c.median_radius_um,
-                        1e-4,
-                        1e4,
-                    )?;
-                    check_range(&format!("{f}.sigma_ln"), c.sigma_ln, 0.0, 5.0)?;
-                    check_range(&format!("{f}.volume_weight"), c.volume_weight, 0.0, 1e6)?;
-                    total += c.volume_weight;
-                }
-                if total <= 0.0 {
-                    return Err(ParamError::new(
-                        format!("{prefix}.components"),
-                        "volume weights sum to zero",
-                    ));
-                }
-                Ok(())
+    /// The rules of a log-normal mixture: at least one component, and
+    /// weights that do not all vanish; `at` is this table's key.
+    pub fn rules(&self, at: &str) -> Result<(), ParamError> {
+        if let PoreSizes::LogNormal { components, .. } = self {
+            if components.is_empty() {
+                return Err(ParamError::new(
+                    key(at, "components"),
+                    "needs at least one component",
+                ));
             }
-            PoreSizes::FromT2 {
-                relaxivity_um_s,
-                t2_bulk_s,
-            } => {
-                check_range(
-                    &format!("{prefix}.relaxivity_um_s"),
-                    *relaxivity_um_s,
-                    0.1,
-                    1000.0,
-                )?;
-                check_range(&format!("{prefix}.t2_bulk_s"), *t2_bulk_s, 0.01, 100.0)
+            if components.iter().map(|c| c.volume_weight).sum::<f64>() <= 0.0 {
+                return Err(ParamError::new(
+                    key(at, "components"),
+                    "volume weights sum to zero",
+                ));
             }
         }
+        Ok(())
     }
 }
 

@@ -14,7 +14,8 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_range, ParamError};
+use crate::error::ParamError;
+use frostrock_params::{key, Validate};
 
 /// Default bound-water thickness on the extra surface, nm: about three
 /// molecular layers of water (0.28 nm each), the clay-bound water of the
@@ -53,21 +54,19 @@ impl ClayMineral {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SurfaceParams {
-    /// Measured total specific surface (BET or EGME), m²/g of dry rock
-    /// (0 to 1000): the part beyond the pore walls of the distribution is
-    /// the extra surface.
+    /// Measured total specific surface (BET or EGME), m²/g of dry rock: the part beyond the pore
+    /// walls of the distribution is the extra surface.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub specific_surface_m2_g: Option<f64>,
-    /// Clay mass fraction of the dry rock, 1 (0 to 1); needs `clay_mineral`.
+    /// Clay mass fraction of the dry rock, 1; needs `clay_mineral`.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 1.0))]
     pub clay_fraction: Option<f64>,
     /// The clay mineral of `clay_fraction`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clay_mineral: Option<ClayMineral>,
-    /// Bound-water thickness on the extra surface at and above 0 °C, nm
-    /// (0.1 to 10). Default [`DEFAULT_BOUND_WATER_NM`].
+    /// Bound-water thickness on the extra surface at and above 0 °C, nm.
     #[schemars(range(min = 0.1, max = 10.0))]
     pub bound_water_nm: f64,
 }
@@ -102,39 +101,33 @@ pub struct SurfaceState {
     pub pool_ice_fraction: f64,
 }
 
-impl SurfaceParams {
-    /// Checks ranges and that at most one source is given; `prefix` is this
-    /// table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_range(
-            &format!("{prefix}.bound_water_nm"),
-            self.bound_water_nm,
-            0.1,
-            10.0,
-        )?;
-        if let Some(s) = self.specific_surface_m2_g {
-            check_range(&format!("{prefix}.specific_surface_m2_g"), s, 0.0, 1000.0)?;
-            if self.clay_fraction.is_some() || self.clay_mineral.is_some() {
-                return Err(ParamError::new(
-                    format!("{prefix}.specific_surface_m2_g"),
-                    "give either a measured specific surface or a clay fraction with its mineral, not both (a measured surface already includes the clay's)",
-                ));
-            }
+impl Validate for SurfaceParams {
+    /// At most one source: a measured surface, or a clay fraction with its
+    /// mineral.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        if self.specific_surface_m2_g.is_some()
+            && (self.clay_fraction.is_some() || self.clay_mineral.is_some())
+        {
+            return Err(ParamError::new(
+                key(at, "specific_surface_m2_g"),
+                "give either a measured specific surface or a clay fraction with its mineral, not both (a measured surface already includes the clay's)",
+            ));
         }
         match (self.clay_fraction, self.clay_mineral) {
-            (Some(c), Some(_)) => check_range(&format!("{prefix}.clay_fraction"), c, 0.0, 1.0),
             (Some(_), None) => Err(ParamError::new(
-                format!("{prefix}.clay_mineral"),
+                key(at, "clay_mineral"),
                 "is needed with clay_fraction: one of kaolinite, illite, chlorite, smectite",
             )),
             (None, Some(_)) => Err(ParamError::new(
-                format!("{prefix}.clay_fraction"),
-                "is needed with clay_mineral (the clay mass fraction of the dry rock, 0 to 1)",
+                key(at, "clay_fraction"),
+                "is needed with clay_mineral (the clay mass fraction of the dry rock)",
             )),
-            (None, None) => Ok(()),
+            _ => Ok(()),
         }
     }
+}
 
+impl SurfaceParams {
     /// The extra surface, m²/g, beyond the walls of a distribution whose
     /// walls would be `walls_m2_g` (m²/g) if it held the whole pore volume;
     /// `pool_per_surface_g_m2` is k = ρ_d·h_b/n, so that the pool takes the
@@ -201,18 +194,18 @@ mod tests {
         )
         .unwrap();
         assert_eq!(
-            both.validate("surface").unwrap_err().field,
+            both.validate_at("surface").unwrap_err().field,
             "surface.specific_surface_m2_g"
         );
         let half: SurfaceParams = serde_json::from_str(r#"{"clay_fraction": 0.1}"#).unwrap();
         assert_eq!(
-            half.validate("surface").unwrap_err().field,
+            half.validate_at("surface").unwrap_err().field,
             "surface.clay_mineral"
         );
         let bad: SurfaceParams =
             serde_json::from_str(r#"{"clay_fraction": 1.5, "clay_mineral": "kaolinite"}"#).unwrap();
         assert_eq!(
-            bad.validate("surface").unwrap_err().field,
+            bad.validate_at("surface").unwrap_err().field,
             "surface.clay_fraction"
         );
         assert!(serde_json::from_str::<SurfaceParams>(r#"{"clay": 0.1}"#).is_err());

@@ -7,7 +7,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::WATER_DENSITY_KG_M3;
-use crate::error::{check_range, ParamError};
+use crate::error::ParamError;
 
 /// Porosity of the brief's sandstone (helium, Table 1), 1.
 pub const DEFAULT_POROSITY: f64 = 0.0859;
@@ -19,12 +19,10 @@ pub const DEFAULT_DRY_BULK_DENSITY_KG_M3: f64 = 2710.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RockParams {
-    /// Connected porosity n, 1 (0.001 to 0.6). Default
-    /// [`DEFAULT_POROSITY`].
+    /// Connected porosity n, 1.
     #[schemars(range(min = 0.001, max = 0.6))]
     pub porosity: f64,
-    /// Dry bulk density ρ_d (mass of solids over total volume), kg/m³
-    /// (500 to 5000). Default [`DEFAULT_DRY_BULK_DENSITY_KG_M3`].
+    /// Dry bulk density ρ_d (mass of solids over total volume), kg/m³.
     #[schemars(range(min = 500.0, max = 5000.0))]
     pub dry_bulk_density_kg_m3: f64,
 }
@@ -47,16 +45,6 @@ impl RockParams {
     pub fn max_gravimetric_content(&self) -> f64 {
         self.porosity * WATER_DENSITY_KG_M3 / self.dry_bulk_density_kg_m3
     }
-    /// Checks ranges; `prefix` is this table's TOML key.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        check_range(&format!("{prefix}.porosity"), self.porosity, 0.001, 0.6)?;
-        check_range(
-            &format!("{prefix}.dry_bulk_density_kg_m3"),
-            self.dry_bulk_density_kg_m3,
-            500.0,
-            5000.0,
-        )
-    }
 }
 
 /// How much water the rock holds. In TOML either a word (`"dry"`,
@@ -69,32 +57,30 @@ pub enum WaterState {
     Dry,
     /// Fully saturated pores (S = 1), e.g. the study's vacuum saturation.
     Saturated,
-    /// Degree of saturation S = V_w/V_pore, 1 (0 to 1).
-    DegreeOfSaturation(f64),
-    /// Gravimetric water content w = m_w/m_solids, kg/kg (0 to n·ρ_w/ρ_d).
-    GravimetricContent(f64),
-    /// Volumetric water content θ = V_w/V_total, m³/m³ (0 to n).
-    VolumetricContent(f64),
+    /// Degree of saturation S = V_w/V_pore, 1.
+    DegreeOfSaturation(#[schemars(range(min = 0.0, max = 1.0))] f64),
+    /// Gravimetric water content w = m_w/m_solids, kg/kg, at most n·ρ_w/ρ_d.
+    GravimetricContent(#[schemars(range(min = 0.0))] f64),
+    /// Volumetric water content θ = V_w/V_total, m³/m³, at most n.
+    VolumetricContent(#[schemars(range(min = 0.0))] f64),
 }
 
 /// Default water state: saturated (the study's SS specimens).
 pub const DEFAULT_WATER_STATE: WaterState = WaterState::Saturated;
 
 impl WaterState {
-    /// Degree of saturation implied for `rock`; a value the pores cannot
-    /// hold is an error naming the largest possible value.
+    /// Degree of saturation implied for `rock` (the state's own range is
+    /// its schema's); a value the pores cannot hold is an error naming the
+    /// largest possible value.
     /// θ = S·n, w = θ·ρ_w/ρ_d.
     pub fn degree_of_saturation(&self, rock: &RockParams) -> Result<f64, ParamError> {
         let n = rock.porosity;
         match *self {
             WaterState::Dry => Ok(0.0),
             WaterState::Saturated => Ok(1.0),
-            WaterState::DegreeOfSaturation(s) => {
-                check_range("water.degree_of_saturation", s, 0.0, 1.0)?;
-                Ok(s)
-            }
+            WaterState::DegreeOfSaturation(s) => Ok(s),
             WaterState::VolumetricContent(theta) => {
-                if !theta.is_finite() || theta < 0.0 || theta > n * (1.0 + 1e-12) {
+                if !theta.is_finite() || theta > n * (1.0 + 1e-12) {
                     return Err(ParamError::new(
                         "water.volumetric_content",
                         format!(
@@ -108,7 +94,7 @@ impl WaterState {
             }
             WaterState::GravimetricContent(w) => {
                 let w_max = rock.max_gravimetric_content();
-                if !w.is_finite() || w < 0.0 || w > w_max * (1.0 + 1e-12) {
+                if !w.is_finite() || w > w_max * (1.0 + 1e-12) {
                     return Err(ParamError::new(
                         "water.gravimetric_content",
                         format!(

@@ -8,4 +8,5 @@ pub mod record;
 pub mod signal;
 pub mod sim;
 
+pub use frostrock_params::{ParamError, Validate};
 pub use record::{BarProps, BarRecord, BarSetup, SpecimenGeometry, SpecimenTruth};

@@ -22,6 +22,7 @@
 
 use crate::signal::ProcessedTest;
 use crate::sim::error::ParamError;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -53,15 +54,14 @@ pub enum StrengthMeasure {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RdifParams {
-    /// Static uniaxial strength σ_s, MPa; None (default) = from the connected
-    /// static test. Range (0, 1000].
-    #[schemars(range(min = 0.0, max = 1000.0))]
+    /// Static uniaxial strength σ_s, MPa; none: from the connected static test.
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 1000.0))]
     pub static_strength_mpa: Option<f64>,
-    /// Strain rate used (default `mean3_wave`).
+    /// Strain rate used.
     pub strain_rate: RateMeasure,
-    /// Dynamic strength used (default `peak3_wave`).
+    /// Dynamic strength used.
     pub strength: StrengthMeasure,
-    /// Largest refinement iterations (default [`DEFAULT_MAX_ITERATIONS`]). Range [1, 10000].
+    /// Largest refinement iterations.
     #[schemars(range(min = 1, max = 10000))]
     pub max_iterations: u64,
 }
@@ -77,26 +77,7 @@ impl Default for RdifParams {
     }
 }
 
-impl RdifParams {
-    /// Check every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        if let Some(s) = self.static_strength_mpa {
-            if !(s.is_finite() && s > 0.0 && s <= 1000.0) {
-                return Err(ParamError::new(
-                    "static_strength_mpa",
-                    format!("must be in (0, 1000] MPa, got {s}"),
-                ));
-            }
-        }
-        if !(1..=10_000).contains(&self.max_iterations) {
-            return Err(ParamError::new(
-                "max_iterations",
-                format!("must be in [1, 10000], got {}", self.max_iterations),
-            ));
-        }
-        Ok(())
-    }
-}
+impl Validate for RdifParams {}
 
 /// One test of the fit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -2,6 +2,7 @@
 //! stated error from noisy ones; ill-posed sets give a note, never NaN.
 
 use frostrock_shpb::rdif::{fit_rdif, RdifParams};
+use frostrock_shpb::Validate;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 

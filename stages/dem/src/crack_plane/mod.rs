@@ -214,7 +214,7 @@ pub fn quality_at_angle(
     angle_deg: f64,
 ) -> Result<Option<f64>, ParamError> {
     params.validate()?;
-    crate::error::check_range("angle_deg", angle_deg, 0.0, 90.0)?;
+    frostrock_params::check_range("angle_deg", angle_deg, 0.0, 90.0)?;
     let points = used_points(cracks, params);
     let Some(p) = Prepared::new(&points, params) else {
         return Ok(None);

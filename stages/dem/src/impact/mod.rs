@@ -56,6 +56,7 @@ use crate::solver::Dissipation;
 use crate::solver::{stability, EnergyReport, Solver, SolverConfig};
 use crate::specimen::Specimen;
 use crate::vec3::Vec3;
+use frostrock_params::Validate;
 use std::time::Instant;
 
 /// Largest k_w·Δt/Z of the explicit platen update (the stability limit is 2;
@@ -187,8 +188,8 @@ impl BarCoupledSpecimen {
         dt_bar_s: f64,
         params: &BarCouplingParams,
     ) -> Result<Self, DemError> {
-        params.validate(PARAM_PREFIX)?;
-        material.validate("material")?;
+        params.validate_at(PARAM_PREFIX)?;
+        material.validate_at("material")?;
         for (k, v) in [
             ("z1_kg_s", z1_kg_s),
             ("z2_kg_s", z2_kg_s),

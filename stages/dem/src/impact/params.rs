@@ -1,6 +1,6 @@
 //! [`BarCouplingParams`]: the knobs of a DEM specimen run between two bars.
 
-use crate::error::{check_range, ParamError};
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -25,23 +25,21 @@ pub const DEFAULT_IMPACT_RELAX_STEPS: u64 = 5000;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct BarCouplingParams {
-    /// Local damping α during the impact; [0, 0.99], default [`DEFAULT_IMPACT_DAMPING`].
+    /// Local damping α during the impact.
     #[schemars(range(min = 0.0, max = 0.99))]
     pub damping: f64,
-    /// Fraction of the critical DEM time step used; (0, 1], default
-    /// [`DEFAULT_IMPACT_TIME_STEP_SAFETY`]. The substep is Δt_bar/n with n the
-    /// smallest whole number giving a step not above it.
+    /// Fraction of the critical DEM time step used. The substep is Δt_bar/n with n the smallest
+    /// whole number giving a step not above it.
     #[schemars(range(min = 0.01, max = 1.0))]
     pub time_step_safety: f64,
-    /// Largest DEM substeps per bar step; [1, 1e6], default [`DEFAULT_MAX_SUBSTEPS`].
+    /// Largest DEM substeps per bar step.
     #[schemars(range(min = 1, max = 1000000))]
     pub max_substeps: u64,
-    /// Unbalanced-force ratio that ends the relaxation (damping 0.7, platens
-    /// clear) before the platens close on the specimen; [1e-8, 0.5], default
-    /// [`DEFAULT_IMPACT_RELAX_RATIO`].
+    /// Unbalanced-force ratio that ends the relaxation (damping 0.7, platens clear) before the
+    /// platens close on the specimen.
     #[schemars(range(min = 1e-8, max = 0.5))]
     pub relax_ratio: f64,
-    /// Largest relaxation steps; [0, 1e7], default [`DEFAULT_IMPACT_RELAX_STEPS`].
+    /// Largest relaxation steps.
     #[schemars(range(min = 0, max = 10000000))]
     pub relax_steps: u64,
 }
@@ -58,32 +56,4 @@ impl Default for BarCouplingParams {
     }
 }
 
-impl BarCouplingParams {
-    /// Check every range; `prefix` is the TOML table holding this struct
-    /// (e.g. `dem`), empty for none.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| {
-            if prefix.is_empty() {
-                k.to_string()
-            } else {
-                format!("{prefix}.{k}")
-            }
-        };
-        check_range(&f("damping"), self.damping, 0.0, 0.99)?;
-        check_range(&f("time_step_safety"), self.time_step_safety, 0.01, 1.0)?;
-        if !(1..=1_000_000).contains(&self.max_substeps) {
-            return Err(ParamError::new(
-                f("max_substeps"),
-                format!("must lie in [1, 1000000], got {}", self.max_substeps),
-            ));
-        }
-        check_range(&f("relax_ratio"), self.relax_ratio, 1e-8, 0.5)?;
-        if self.relax_steps > 10_000_000 {
-            return Err(ParamError::new(
-                f("relax_steps"),
-                format!("must lie in [0, 10000000], got {}", self.relax_steps),
-            ));
-        }
-        Ok(())
-    }
-}
+impl Validate for BarCouplingParams {}

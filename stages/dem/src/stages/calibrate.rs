@@ -18,12 +18,13 @@
 //! the saturated state at 20 °C fixes w on the skeleton the dry state was
 //! calibrated on.
 
-use crate::error::{check_range, DemError, ParamError};
+use crate::error::{DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::particles::PairKind;
 use crate::specimen::Specimen;
 use crate::stages::ucs::{ucs, UcsParams, UcsResult};
+use frostrock_params::{key, Validate};
 use schemars::JsonSchema;
 use std::collections::BTreeMap;
 
@@ -72,18 +73,18 @@ pub enum ModulusMeasure {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CalibrateParams {
-    /// Target peak strength, MPa (default 40.0: saturated, 20 °C). Range [0.1, 1000].
+    /// Target peak strength, MPa (by default the saturated rock's at 20 °C).
     #[schemars(range(min = 0.1, max = 1000.0))]
     pub target_peak_mpa: f64,
-    /// Target Young's modulus, GPa (default 4.0). Range [0.01, 500].
+    /// Target Young's modulus, GPa.
     #[schemars(range(min = 0.01, max = 500.0))]
     pub target_modulus_gpa: f64,
-    /// Modulus measure (default `window`).
+    /// Modulus measure.
     pub modulus_measure: ModulusMeasure,
-    /// Relative tolerance on both (default [`DEFAULT_TOLERANCE`]). Range [1e-4, 0.5].
+    /// Relative tolerance on both.
     #[schemars(range(min = 0.0001, max = 0.5))]
     pub tolerance: f64,
-    /// Largest number of trials (default [`DEFAULT_MAX_TRIALS`]). Range [1, 100].
+    /// Largest number of trials.
     #[schemars(range(min = 1, max = 100))]
     pub max_trials: u64,
     /// The UCS test of each trial (its `material` is replaced by the trial's).
@@ -99,10 +100,10 @@ pub struct CalibrateParams {
     /// The key of `targets` to use; required when `targets` is given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub state: Option<String>,
-    /// What to vary (default `moduli_and_strengths`).
+    /// What to vary.
     #[serde(default, skip_serializing_if = "is_default")]
     pub vary: Vary,
-    /// When `targets` has no row for `state` (default `error`).
+    /// When `targets` has no row for `state`.
     #[serde(default, skip_serializing_if = "is_default")]
     pub missing_target: MissingTarget,
 }
@@ -115,10 +116,10 @@ fn is_default<T: Default + PartialEq>(x: &T) -> bool {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StateTarget {
-    /// Target peak strength, MPa. Range [0.1, 1000].
+    /// Target peak strength, MPa.
     #[schemars(range(min = 0.1, max = 1000.0))]
     pub peak_mpa: f64,
-    /// Target Young's modulus, GPa. Range [0.01, 500].
+    /// Target Young's modulus, GPa.
     #[schemars(range(min = 0.01, max = 500.0))]
     pub modulus_gpa: f64,
 }
@@ -193,38 +194,14 @@ impl CalibrateParams {
             ..self.clone()
         })
     }
+}
 
-    /// Check every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        for (k, t) in &self.targets {
-            check_range(&format!("targets.{k}.peak_mpa"), t.peak_mpa, 0.1, 1000.0)?;
-            check_range(
-                &format!("targets.{k}.modulus_gpa"),
-                t.modulus_gpa,
-                0.01,
-                500.0,
-            )?;
-        }
-        let r = self.resolved()?;
-        if r.targets.is_empty() && !self.targets.is_empty() {
-            return r.validate();
-        }
-        check_range("target_peak_mpa", self.target_peak_mpa, 0.1, 1000.0)?;
-        check_range("target_modulus_gpa", self.target_modulus_gpa, 0.01, 500.0)?;
-        check_range("tolerance", self.tolerance, 1e-4, 0.5)?;
-        if !(1..=100).contains(&self.max_trials) {
-            return Err(ParamError::new(
-                "max_trials",
-                format!("must lie in [1, 100], got {}", self.max_trials),
-            ));
-        }
-        self.ucs
-            .validate()
-            .map_err(|e| ParamError::new(format!("ucs.{}", e.field), e.message))?;
-        if let Some(m) = &self.start_material {
-            m.validate("start_material")?;
-        }
-        Ok(())
+impl Validate for CalibrateParams {
+    /// `state` picks a row of `targets` (see [`CalibrateParams::resolved`]).
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        self.resolved()
+            .map(|_| ())
+            .map_err(|e| ParamError::new(key(at, &e.field), e.message))
     }
 }
 

@@ -10,11 +10,12 @@
 //! water particles are ranked by a hash of their index (SplitMix64, Steele,
 //! Lea & Flood 2014) and the first of that ranking removed.
 
-use crate::error::{check_range, DemError, ParamError};
+use crate::error::{DemError, ParamError};
 use crate::particles::{ParticleSet, Phase};
 use crate::solver::bonds::BondRecord;
 use crate::specimen::Specimen;
 use crate::stages::bonding::report;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -22,9 +23,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DrainParams {
-    /// Degree of saturation to keep, 1 (0 = dry; at most the specimen's).
-    /// A connected pore state's degree of saturation replaces it. Range
-    /// [0, 1].
+    /// Degree of saturation to keep, 1 (0 = dry; at most the specimen's). A connected pore state's
+    /// degree of saturation replaces it.
     #[schemars(range(min = 0.0, max = 1.0))]
     pub saturation: f64,
 }
@@ -35,12 +35,7 @@ impl Default for DrainParams {
     }
 }
 
-impl DrainParams {
-    /// Check every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("saturation", self.saturation, 0.0, 1.0)
-    }
-}
+impl Validate for DrainParams {}
 
 fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);

@@ -27,7 +27,7 @@
 //! chamber's cooling ramp and hold, to prove that shortcut (centre-surface
 //! difference, time to uniform), then runs the mechanics as `uniform`.
 
-use crate::error::{check_range, DemError, ParamError};
+use crate::error::{DemError, ParamError};
 use crate::ice::{BondState, IceMechanics, Mechanisms};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
@@ -42,6 +42,7 @@ use crate::stages::frost;
 use crate::stages::transient::transient;
 pub use crate::stages::transient::TransientReport;
 use crate::vec3::Vec3;
+use frostrock_params::{key, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -71,20 +72,18 @@ pub const DEFAULT_UNIFORM_THRESHOLD_C: f64 = 0.5;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PathPoint {
-    /// Chamber temperature, °C. Range [−100, 100].
+    /// Chamber temperature, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub temperature_c: f64,
-    /// Ice fraction of the pore water at this point, 0..1.
+    /// Ice fraction of the pore water at this point (0 above 0 °C).
     #[schemars(range(min = 0.0, max = 1.0))]
     pub ice_fraction: f64,
-    /// Volume growth of water as it turns to ice, g = ρ_w/ρ_ice − 1
-    /// (default [`ICE_VOLUME_EXPANSION`]). Range [0, 0.2].
+    /// Volume growth of water as it turns to ice, g = ρ_w/ρ_ice − 1.
     #[serde(default = "default_expansion")]
     #[schemars(range(min = 0.0, max = 0.2))]
     pub ice_volume_expansion: f64,
-    /// Ice pressure the pores sustain here (the pore stage's), Pa: frost
-    /// growth stops on a water particle whose mean stress has reached it;
-    /// None = no limit. Range [0, 1e10].
+    /// Ice pressure the pores sustain here (the pore stage's), Pa: frost growth stops on a water
+    /// particle whose mean stress has reached it; None = no limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 1e10))]
     pub sustained_pressure_pa: Option<f64>,
@@ -119,51 +118,49 @@ pub enum GrowthLaw {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FreezeParams {
-    /// Temperature of the specimen at the start, °C (default 20). Range [−100, 100].
+    /// Temperature of the specimen at the start, °C.
     #[schemars(range(min = -100.0, max = 100.0))]
     pub start_temperature_c: f64,
-    /// The path (default 20 → 0 → −10 → −20 °C with bulk-water ice fractions
-    /// 0, 0, 1, 1: replace them with the pore stage's).
+    /// The path, at least one point (by default 20 → 0 → −10 → −20 °C with
+    /// bulk-water ice fractions 0, 0, 1, 1: replace them with the pore
+    /// stage's).
     pub path: Vec<PathPoint>,
-    /// Mode (default `uniform`).
+    /// Mode.
     pub mode: ThermalMode,
-    /// Growth law (default `physical`).
+    /// Growth law.
     pub growth_law: GrowthLaw,
-    /// Increments per segment (default [`DEFAULT_INCREMENTS`]). Range [1, 1000].
+    /// Increments per segment.
     #[schemars(range(min = 1, max = 1000))]
     pub increments: u64,
-    /// Largest relaxation steps per increment (default [`DEFAULT_RELAX_STEPS`]). Range [10, 1e7].
+    /// Largest relaxation steps per increment.
     #[schemars(range(min = 10, max = 10000000))]
     pub relax_steps: u64,
-    /// Equilibrium unbalanced-force ratio (default [`DEFAULT_RELAX_RATIO`]). Range [1e-8, 0.5].
+    /// Equilibrium unbalanced-force ratio.
     #[schemars(range(min = 1e-8, max = 0.5))]
     pub relax_ratio: f64,
-    /// Local damping α (default 0.7). Range [0, 0.99].
+    /// Local damping α.
     #[schemars(range(min = 0.0, max = 0.99))]
     pub damping: f64,
-    /// Transient mode: chamber cooling rate, °C/min (default 1). Range [0.01, 100].
+    /// Transient mode: chamber cooling rate, °C/min.
     #[schemars(range(min = 0.01, max = 100.0))]
     pub cooling_rate_c_per_min: f64,
-    /// Transient mode: hold at the last temperature, h (default 48). Range [0, 1000].
+    /// Transient mode: hold at the last temperature, h.
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub hold_h: f64,
-    /// Transient mode: centre-surface difference counted as uniform, °C (default 0.5). Range (0, 10].
-    #[schemars(range(min = 0.0, max = 10.0))]
+    /// Transient mode: centre-surface difference counted as uniform, °C.
+    #[schemars(range(min = 1e-6, max = 10.0))]
     pub uniform_threshold_c: f64,
-    /// Surface gap under which a water pair bonds as it freezes, fraction
-    /// of the mean radius (default the packing's
-    /// [`crate::stages::pack::DEFAULT_BOND_GAP_FRACTION`]). Range [0, 1].
+    /// Surface gap under which a water pair bonds as it freezes, fraction of
+    /// the mean radius (by default the packing's bond gap fraction).
     #[schemars(range(min = 0.0, max = 1.0))]
     pub ice_bond_gap_fraction: f64,
     /// The freezing mechanisms that act (`physical` reading); None = the
     /// material's.
     pub mechanisms: Option<Mechanisms>,
-    /// Parts an increment's frost growth is applied in (default
-    /// [`DEFAULT_GROWTH_SUBSTEPS`]). Range [1, 1000].
+    /// Parts an increment's frost growth is applied in.
     #[schemars(range(min = 1, max = 1000))]
     pub growth_substeps: u64,
-    /// Steps after each part but the last (default
-    /// [`DEFAULT_GROWTH_SUBSTEP_STEPS`]). Range [0, 1e6].
+    /// Steps after each part but the last.
     #[schemars(range(min = 0, max = 1000000))]
     pub growth_substep_steps: u64,
     /// Material; None = the specimen's.
@@ -199,90 +196,22 @@ impl Default for FreezeParams {
     }
 }
 
-impl FreezeParams {
-    /// Check every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range(
-            "start_temperature_c",
-            self.start_temperature_c,
-            -100.0,
-            100.0,
-        )?;
+impl Validate for FreezeParams {
+    /// A path of at least one point, with no ice above 0 °C.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
         if self.path.is_empty() {
-            return Err(ParamError::new("path", "needs at least one point"));
+            return Err(ParamError::new(key(at, "path"), "needs at least one point"));
         }
         for (k, p) in self.path.iter().enumerate() {
-            check_range(
-                &format!("path[{k}].temperature_c"),
-                p.temperature_c,
-                -100.0,
-                100.0,
-            )?;
-            check_range(&format!("path[{k}].ice_fraction"), p.ice_fraction, 0.0, 1.0)?;
-            check_range(
-                &format!("path[{k}].ice_volume_expansion"),
-                p.ice_volume_expansion,
-                0.0,
-                0.2,
-            )?;
-            if let Some(ps) = p.sustained_pressure_pa {
-                check_range(&format!("path[{k}].sustained_pressure_pa"), ps, 0.0, 1e10)?;
-            }
             if p.temperature_c > 0.0 && p.ice_fraction > 0.0 {
                 return Err(ParamError::new(
-                    format!("path[{k}].ice_fraction"),
+                    key(at, &format!("path[{k}].ice_fraction")),
                     format!(
                         "no ice can exist at {} °C, got {}",
                         p.temperature_c, p.ice_fraction
                     ),
                 ));
             }
-        }
-        if !(1..=1000).contains(&self.increments) {
-            return Err(ParamError::new(
-                "increments",
-                format!("must lie in [1, 1000], got {}", self.increments),
-            ));
-        }
-        if !(10..=10_000_000).contains(&self.relax_steps) {
-            return Err(ParamError::new(
-                "relax_steps",
-                format!("must lie in [10, 10000000], got {}", self.relax_steps),
-            ));
-        }
-        check_range("relax_ratio", self.relax_ratio, 1e-8, 0.5)?;
-        check_range("damping", self.damping, 0.0, 0.99)?;
-        check_range(
-            "cooling_rate_c_per_min",
-            self.cooling_rate_c_per_min,
-            0.01,
-            100.0,
-        )?;
-        check_range("hold_h", self.hold_h, 0.0, 1000.0)?;
-        check_range("uniform_threshold_c", self.uniform_threshold_c, 1e-6, 10.0)?;
-        check_range(
-            "ice_bond_gap_fraction",
-            self.ice_bond_gap_fraction,
-            0.0,
-            1.0,
-        )?;
-        if !(1..=1000).contains(&self.growth_substeps) {
-            return Err(ParamError::new(
-                "growth_substeps",
-                format!("must lie in [1, 1000], got {}", self.growth_substeps),
-            ));
-        }
-        if self.growth_substep_steps > 1_000_000 {
-            return Err(ParamError::new(
-                "growth_substep_steps",
-                format!(
-                    "must lie in [0, 1000000], got {}",
-                    self.growth_substep_steps
-                ),
-            ));
-        }
-        if let Some(m) = &self.material {
-            m.validate("material")?;
         }
         Ok(())
     }

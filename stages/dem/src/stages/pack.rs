@@ -23,6 +23,7 @@ pub use crate::stages::pack_params::*;
 use crate::stages::servo::servo;
 pub use crate::stages::servo::{EXPANSION_SOLID_FRACTION, SERVO_MAX_ROUNDS, SERVO_WINDOW_TRANSITS};
 use crate::vec3::Vec3;
+use frostrock_params::Validate;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -4,10 +4,11 @@
 //! (n·S = N_w·V̄_w / (N_r·V̄_r + N_w·V̄_w) of the particle volume φ·V_cyl), and
 //! what to do when a requested count does not fit the cylinder.
 
-use crate::error::{check_range, DemError, ParamError};
+use crate::error::{DemError, ParamError};
 use crate::material::MaterialParams;
 use crate::particles::sphere_volume;
 use crate::specimen::Cylinder;
+use frostrock_params::{key, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -61,55 +62,53 @@ pub enum RadiusPolicy {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PackParams {
-    /// Cylinder radius, mm (default [`DEFAULT_RADIUS_MM`]). Range [1, 1000].
+    /// Cylinder radius, mm.
     #[schemars(range(min = 1.0, max = 1000.0))]
     pub radius_mm: f64,
-    /// Cylinder height, mm (default [`DEFAULT_HEIGHT_MM`]). Range [1, 2000].
+    /// Cylinder height, mm.
     #[schemars(range(min = 1.0, max = 2000.0))]
     pub height_mm: f64,
-    /// Rock radii [min, max], mm, uniform (default [`DEFAULT_ROCK_RADII_MM`]). Range (0, 100].
+    /// Rock radii `[min, max]`, mm, uniform (min ≤ max).
+    #[schemars(inner(range(min = 1e-3, max = 100.0)))]
     pub rock_radii_mm: [f64; 2],
-    /// Water radii [min, max], mm, uniform (default [`DEFAULT_WATER_RADII_MM`]). Range (0, 100].
+    /// Water radii `[min, max]`, mm, uniform (min ≤ max).
+    #[schemars(inner(range(min = 1e-3, max = 100.0)))]
     pub water_radii_mm: [f64; 2],
-    /// Rock porosity n as a fraction (default [`DEFAULT_ROCK_POROSITY`]). Range [0, 0.6].
-    #[schemars(range(min = 0.0, max = 0.6))]
+    /// Rock porosity n as a fraction.
+    #[schemars(range(min = 0.0, max = 1.0))]
     pub rock_porosity: f64,
-    /// Degree of saturation S of the pores, fraction (default [`DEFAULT_SATURATION`];
-    /// 0 = dry: the whole particle volume is rock, as in the study's dry model). Range [0, 1].
+    /// Degree of saturation S of the pores, fraction.
     #[schemars(range(min = 0.0, max = 1.0))]
     pub saturation: f64,
-    /// Solid fraction φ of the assembly the counts are derived from (default
-    /// [`DEFAULT_SOLID_FRACTION`]). Range [0.3, 0.64].
-    #[schemars(range(min = 0.3, max = 0.64))]
+    /// Solid fraction φ of the assembly the counts are derived from.
+    #[schemars(range(min = 0.3, max = MAX_SOLID_FRACTION))]
     pub solid_fraction: f64,
     /// Rock count; None = from geometry, radii and porosity.
     pub rock_count: Option<u64>,
     /// Water count; None = from geometry, radii and porosity.
     pub water_count: Option<u64>,
-    /// What to do when given counts do not fit (default `reject`).
+    /// What to do when given counts do not fit.
     pub radius_policy: RadiusPolicy,
-    /// Multiplier on all requested radii (default 1). Range [0.05, 20].
+    /// Multiplier on all requested radii; at most a quarter of the
+    /// cylinder's radius and height for the largest particle.
     #[schemars(range(min = 0.05, max = 20.0))]
     pub radius_scale: f64,
-    /// Target isotropic stress, MPa (default [`DEFAULT_ISOTROPIC_STRESS_MPA`]). Range [0.001, 100].
+    /// Target isotropic stress, MPa.
     #[schemars(range(min = 0.001, max = 100.0))]
     pub isotropic_stress_mpa: f64,
-    /// Accepted deviation of the settled mean stress from the target, as a
-    /// fraction of it (default [`DEFAULT_STRESS_TOLERANCE`]). Range [0.01, 0.5].
+    /// Accepted deviation of the settled mean stress from the target, as a fraction of it.
     #[schemars(range(min = 0.01, max = 0.5))]
     pub stress_tolerance: f64,
-    /// Bond gap tolerance as a fraction of the mean radius (default
-    /// [`DEFAULT_BOND_GAP_FRACTION`]). Range [0, 0.5].
+    /// Bond gap tolerance as a fraction of the mean radius.
     #[schemars(range(min = 0.0, max = 0.5))]
     pub bond_gap_fraction: f64,
-    /// Radius-expansion steps (default [`DEFAULT_EXPANSION_STEPS`]). Range [100, 1e6].
+    /// Radius-expansion steps.
     #[schemars(range(min = 100, max = 1000000))]
     pub expansion_steps: u64,
-    /// Material (default: the brief's saturated calibration); ignored when
-    /// `material_preset` is given.
+    /// Material; ignored when `material_preset` is given.
     pub material: MaterialParams,
     /// A named material set (`brief_saturated` or `brief_dry`) that replaces
-    /// `material` (default: none, `material` is used).
+    /// `material`; none: `material` is used.
     pub material_preset: Option<MaterialPreset>,
 }
 
@@ -145,53 +144,33 @@ pub fn mean_sphere_volume(a: f64, b: f64) -> f64 {
     std::f64::consts::PI / 3.0 * (b.powi(4) - a.powi(4)) / (b - a)
 }
 
-impl PackParams {
-    /// Check every range and cross-field rule.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("radius_mm", self.radius_mm, 1.0, 1000.0)?;
-        check_range("height_mm", self.height_mm, 1.0, 2000.0)?;
+impl Validate for PackParams {
+    /// Radii ordered (min ≤ max) and particles small enough to resolve the
+    /// cylinder (four largest radii across its radius and height).
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
         for (k, r) in [
             ("rock_radii_mm", self.rock_radii_mm),
             ("water_radii_mm", self.water_radii_mm),
         ] {
-            check_range(k, r[0], 1e-3, 100.0)?;
-            check_range(k, r[1], r[0], 100.0).map_err(|_| {
-                ParamError::new(k, format!("needs 0 < min ≤ max ≤ 100 mm, got {r:?}"))
-            })?;
-        }
-        check_range("rock_porosity", self.rock_porosity, 0.0, 1.0)?;
-        check_range("saturation", self.saturation, 0.0, 1.0)?;
-        check_range(
-            "solid_fraction",
-            self.solid_fraction,
-            0.3,
-            MAX_SOLID_FRACTION,
-        )?;
-        check_range("radius_scale", self.radius_scale, 0.05, 20.0)?;
-        check_range(
-            "isotropic_stress_mpa",
-            self.isotropic_stress_mpa,
-            1e-3,
-            100.0,
-        )?;
-        check_range("stress_tolerance", self.stress_tolerance, 0.01, 0.5)?;
-        check_range("bond_gap_fraction", self.bond_gap_fraction, 0.0, 0.5)?;
-        if !(100..=1_000_000).contains(&self.expansion_steps) {
-            return Err(ParamError::new(
-                "expansion_steps",
-                format!("must lie in [100, 1000000], got {}", self.expansion_steps),
-            ));
+            if r[1] < r[0] {
+                return Err(ParamError::new(
+                    key(at, k),
+                    format!("needs min ≤ max, got {r:?}"),
+                ));
+            }
         }
         let largest = self.rock_radii_mm[1].max(self.water_radii_mm[1]) * self.radius_scale;
         if 4.0 * largest > self.radius_mm.min(self.height_mm) {
             return Err(ParamError::new(
-                "radius_scale",
+                key(at, "radius_scale"),
                 format!("particles of radius up to {largest} mm cannot resolve a cylinder of radius {} mm × {} mm", self.radius_mm, self.height_mm),
             ));
         }
-        self.material.validate("material")
+        Ok(())
     }
+}
 
+impl PackParams {
     /// The material the packing uses: the preset's when one is named, else `material`.
     pub fn effective_material(&self) -> MaterialParams {
         match self.material_preset {

@@ -11,7 +11,7 @@
 //! peak); Poisson's ratio ν = −dε_l/dε_a over that band.
 
 use crate::analysis::{main_crack_plane, slope_where};
-use crate::error::{check_range, DemError, ParamError};
+use crate::error::DemError;
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::solver::bonds::BondStatus;
@@ -21,6 +21,7 @@ use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{Crack, Solver, SolverConfig};
 use crate::specimen::Specimen;
 use crate::vec3::Vec3;
+use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -46,45 +47,40 @@ pub const DEFAULT_SAMPLES: u64 = 400;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct UcsParams {
-    /// Axial strain rate, 1/s (default [`DEFAULT_STRAIN_RATE`]). Range [1e-4, 100].
+    /// Axial strain rate, 1/s.
     #[schemars(range(min = 0.0001, max = 100.0))]
     pub strain_rate_per_s: f64,
-    /// Stop at this axial strain (default [`DEFAULT_MAX_STRAIN`]). Range [1e-4, 0.5].
+    /// Stop at this axial strain.
     #[schemars(range(min = 0.0001, max = 0.5))]
     pub max_axial_strain: f64,
-    /// Stop when the stress has fallen below this fraction of the peak
-    /// (default [`DEFAULT_POST_PEAK_FRACTION`]). Range [0, 1).
+    /// Stop when the stress has fallen below this fraction of the peak.
     #[schemars(range(min = 0.0, max = 0.99))]
     pub post_peak_fraction: f64,
-    /// Local damping α (default 0.7). Range [0, 0.99].
+    /// Local damping α.
     #[schemars(range(min = 0.0, max = 0.99))]
     pub damping: f64,
-    /// Mass multiplier of density scaling, ≥ 1 (default 1 = none): the time
-    /// step grows by √s, the wave speed falls by √s. Range [1, 1e6].
+    /// Mass multiplier of density scaling (1 = none): the time step grows
+    /// by √s, the wave speed falls by √s.
     #[schemars(range(min = 1.0, max = 1000000.0))]
     pub density_scale: f64,
-    /// Time-step gain of selective mass scaling, ≥ 1 (default 1 = none): the
-    /// particles whose own critical step is below this times the smallest
-    /// (at 65,000 saturated particles: the light, ice-stiffened water
-    /// particles) get just enough inertial mass to reach it, so the run takes
-    /// 1/gain of the steps; the added mass is reported
-    /// ([`crate::solver::mass_scaling`]). Range [1, 4].
+    /// Time-step gain of selective mass scaling (1 = none): the particles
+    /// whose own critical step is below this times the smallest (at 65,000
+    /// saturated particles: the light, ice-stiffened water particles) get
+    /// just enough inertial mass to reach it, so the run takes 1/gain of the
+    /// steps; the added mass is reported (the DEM solver's mass scaling).
     #[schemars(range(min = 1.0, max = 4.0))]
     pub mass_scaling_gain: f64,
-    /// Largest accepted platen stress mismatch |σ_top − σ_bottom|/σ before the
-    /// peak (default [`DEFAULT_QUASI_STATIC_TOLERANCE`]). Range (0, 1].
-    #[schemars(range(min = 0.0, max = 1.0))]
+    /// Largest accepted platen stress mismatch |σ_top − σ_bottom|/σ before the peak.
+    #[schemars(range(min = 1e-6, max = 1.0))]
     pub quasi_static_tolerance: f64,
-    /// Curve samples over the run (default [`DEFAULT_SAMPLES`]). Range [20, 1e5].
+    /// Curve samples over the run.
     #[schemars(range(min = 20, max = 100000))]
     pub samples: u64,
-    /// The strain rate the test stands for in the bond strengths' rate law,
-    /// 1/s. None (default): the lab's quasi-static test, whatever
-    /// `strain_rate_per_s` the DEM loads at (a numerical device that keeps
-    /// the run short while inertia stays negligible, see the quasi-static
-    /// check), so the strengths keep their static values. Give it to test a
-    /// dynamic loading, e.g. 100 /s with `strain_rate_per_s = 100`. Range
-    /// [0, 1e6].
+    /// The strain rate the test stands for in the bond strengths' rate law, 1/s. None: the lab's
+    /// quasi-static test, whatever `strain_rate_per_s` the DEM loads at (a numerical
+    /// device that keeps the run short while inertia stays negligible, see the quasi-static check),
+    /// so the strengths keep their static values. Give it to test a dynamic loading, e.g. 100 /s
+    /// with `strain_rate_per_s = 100`.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 1e6))]
     pub represented_strain_rate_per_s: Option<f64>,
@@ -109,36 +105,7 @@ impl Default for UcsParams {
     }
 }
 
-impl UcsParams {
-    /// Check every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("strain_rate_per_s", self.strain_rate_per_s, 1e-4, 100.0)?;
-        check_range("max_axial_strain", self.max_axial_strain, 1e-4, 0.5)?;
-        check_range("post_peak_fraction", self.post_peak_fraction, 0.0, 0.99)?;
-        check_range("damping", self.damping, 0.0, 0.99)?;
-        check_range("density_scale", self.density_scale, 1.0, 1e6)?;
-        check_range("mass_scaling_gain", self.mass_scaling_gain, 1.0, 4.0)?;
-        check_range(
-            "quasi_static_tolerance",
-            self.quasi_static_tolerance,
-            1e-6,
-            1.0,
-        )?;
-        if !(20..=100_000).contains(&self.samples) {
-            return Err(ParamError::new(
-                "samples",
-                format!("must lie in [20, 100000], got {}", self.samples),
-            ));
-        }
-        if let Some(r) = self.represented_strain_rate_per_s {
-            check_range("represented_strain_rate_per_s", r, 0.0, 1e6)?;
-        }
-        if let Some(m) = &self.material {
-            m.validate("material")?;
-        }
-        Ok(())
-    }
-}
+impl Validate for UcsParams {}
 
 /// The stress-strain curve, one entry per sample.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]

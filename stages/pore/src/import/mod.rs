@@ -11,8 +11,9 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::echo::EchoTrain;
-use crate::error::{ParamError, PoreError};
+use crate::error::PoreError;
 use crate::spectrum::T2Spectrum;
+use frostrock_params::Validate;
 
 /// Echoes averaged for the phase of a quadrature train (an even number, so
 /// odd/even echo alternation cancels).
@@ -61,16 +62,16 @@ impl TimeUnit {
 pub struct EchoImportParams {
     /// Path of the file, relative to the pipeline file (the runner reads it).
     pub file: String,
-    /// File format. Default auto.
+    /// File format.
     pub format: EchoFormat,
-    /// Time unit of a CSV (GeoSpec is always ms). Default auto.
+    /// Time unit of a CSV (GeoSpec is always ms).
     pub time_unit: TimeUnit,
-    /// Echoes averaged for the phase (1 to 10,000). Default
-    /// [`DEFAULT_PHASE_ECHOES`].
+    /// Echoes averaged for the phase.
     #[schemars(range(min = 1, max = 10000))]
     pub phase_echoes: usize,
     /// Noise standard deviation in the file's units, overriding the file's
-    /// own estimate (> 0); absent = from the file.
+    /// own estimate; absent = from the file.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub noise_std: Option<f64>,
 }
 
@@ -86,26 +87,7 @@ impl Default for EchoImportParams {
     }
 }
 
-impl EchoImportParams {
-    /// Checks ranges.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        if !(1..=10_000).contains(&self.phase_echoes) {
-            return Err(ParamError::new(
-                "phase_echoes",
-                format!("must be in [1, 10000], got {}", self.phase_echoes),
-            ));
-        }
-        if let Some(n) = self.noise_std {
-            if !n.is_finite() || n <= 0.0 {
-                return Err(ParamError::new(
-                    "noise_std",
-                    format!("must be finite and > 0, got {n}"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
+impl Validate for EchoImportParams {}
 
 /// Runs `pore.import` on the bytes of `params.file` (display name `file_name`).
 pub fn import_echoes(

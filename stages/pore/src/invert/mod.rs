@@ -13,8 +13,9 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::echo::EchoTrain;
-use crate::error::{check_range, ParamError, PoreError};
+use crate::error::{ParamError, PoreError};
 use crate::spectrum::{spectrum_stats, AlphaScan, FitReport, T2Spectrum};
+use frostrock_params::{key, Validate};
 
 /// Longest grid T2, ms.
 pub const DEFAULT_T2_MAX_MS: f64 = 10_000.0;
@@ -31,33 +32,33 @@ pub const DEFAULT_SCAN_POINTS_PER_DECADE: usize = 2;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct InvertParams {
-    /// Shortest T2 of the grid, ms (1e-3 to 1e5); absent = the first echo
-    /// time. Components faster than the first echo are barely constrained
-    /// by the data: a grid reaching below it lets the NNLS fit the first
-    /// echoes' noise with spurious fast components (about 4 % of the area
-    /// for a 0.3 s decay at SNR 100 with the grid at TE/2, under 1 % at TE).
+    /// Shortest T2 of the grid, ms; absent = the first echo time. Components faster than the first
+    /// echo are barely constrained by the data: a grid reaching below it lets the NNLS fit the
+    /// first echoes' noise with spurious fast components (about 4 % of the area for a 0.3 s decay
+    /// at SNR 100 with the grid at TE/2, under 1 % at TE).
+    #[schemars(range(min = 1e-3, max = 1e5))]
     pub t2_min_ms: Option<f64>,
-    /// Longest T2 of the grid, ms (> t2_min_ms, ≤ 1e6). Default [`DEFAULT_T2_MAX_MS`].
+    /// Longest T2 of the grid, ms, above `t2_min_ms`.
     #[schemars(range(min = 1e-3, max = 1e6))]
     pub t2_max_ms: f64,
-    /// Number of log-spaced grid points (8 to 1024). Default [`DEFAULT_GRID_POINTS`].
+    /// Number of log-spaced grid points.
     #[schemars(range(min = 8, max = 1024))]
     pub grid_points: usize,
-    /// Compression rank (number of singular values kept, 1 to grid_points);
-    /// absent = automatic by `rank_tolerance`.
+    /// Compression rank (number of singular values kept, at most
+    /// `grid_points`); absent = automatic by `rank_tolerance`.
+    #[schemars(range(min = 1))]
     pub compression_rank: Option<usize>,
-    /// Keep singular values ≥ this × the largest (1e-12 to 0.1). Default
-    /// [`DEFAULT_RANK_TOLERANCE`].
+    /// Keep singular values ≥ this × the largest.
     #[schemars(range(min = 1e-12, max = 0.1))]
     pub rank_tolerance: f64,
-    /// Fixed Tikhonov weight α (objective ‖Kf − m‖² + α‖f‖², > 0); absent =
+    /// Fixed Tikhonov weight α (objective ‖Kf − m‖² + α‖f‖²); absent =
     /// automatic (S-curve heel).
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub alpha: Option<f64>,
-    /// Heel slope d ln χ / d ln α (0.01 to 1). Default [`DEFAULT_HEEL_SLOPE`].
+    /// Heel slope d ln χ / d ln α.
     #[schemars(range(min = 0.01, max = 1.0))]
     pub heel_slope: f64,
-    /// α scan points per decade (1 to 10). Default
-    /// [`DEFAULT_SCAN_POINTS_PER_DECADE`].
+    /// α scan points per decade.
     #[schemars(range(min = 1, max = 10))]
     pub scan_points_per_decade: usize,
 }
@@ -77,54 +78,33 @@ impl Default for InvertParams {
     }
 }
 
-impl InvertParams {
-    /// Checks every range and cross-field rule.
-    pub fn validate(&self) -> Result<(), ParamError> {
+impl Validate for InvertParams {
+    /// The grid ordered (t2_max above t2_min) and the rank within it.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
         if let Some(t) = self.t2_min_ms {
-            check_range("t2_min_ms", t, 1e-3, 1e5)?;
             if self.t2_max_ms <= t {
                 return Err(ParamError::new(
-                    "t2_max_ms",
+                    key(at, "t2_max_ms"),
                     format!("must exceed t2_min_ms = {t}, got {}", self.t2_max_ms),
                 ));
             }
         }
-        check_range("t2_max_ms", self.t2_max_ms, 1e-3, 1e6)?;
-        if !(8..=1024).contains(&self.grid_points) {
-            return Err(ParamError::new(
-                "grid_points",
-                format!("must be in [8, 1024], got {}", self.grid_points),
-            ));
-        }
         if let Some(r) = self.compression_rank {
-            if r == 0 || r > self.grid_points {
+            if r > self.grid_points {
                 return Err(ParamError::new(
-                    "compression_rank",
+                    key(at, "compression_rank"),
                     format!(
-                        "must be in [1, grid_points = {}], got {r}",
+                        "must be at most grid_points = {}, got {r}",
                         self.grid_points
                     ),
                 ));
             }
         }
-        check_range("rank_tolerance", self.rank_tolerance, 1e-12, 0.1)?;
-        if let Some(a) = self.alpha {
-            if !a.is_finite() || a <= 0.0 {
-                return Err(ParamError::new(
-                    "alpha",
-                    format!("must be finite and > 0, got {a}"),
-                ));
-            }
-        }
-        check_range("heel_slope", self.heel_slope, 0.01, 1.0)?;
-        if !(1..=10).contains(&self.scan_points_per_decade) {
-            return Err(ParamError::new(
-                "scan_points_per_decade",
-                format!("must be in [1, 10], got {}", self.scan_points_per_decade),
-            ));
-        }
         Ok(())
     }
+}
+
+impl InvertParams {
     /// The T2 grid, s, for a train whose first echo is at `first_echo_s`.
     pub fn grid_s(&self, first_echo_s: f64) -> Result<Vec<f64>, ParamError> {
         let min_s = self.t2_min_ms.map_or(first_echo_s, |t| t * 1e-3);

@@ -4,9 +4,8 @@
 
 use thiserror::Error;
 
-/// One `ParamError` for the whole crate: the simulation side's type (a
-/// parameter out of range, `field` = its TOML key), with its range check.
-pub use crate::sim::error::{check_range, ParamError};
+/// A parameter out of range (`field` = its TOML key): the params kit's type.
+pub use frostrock_params::ParamError;
 
 /// Where in a data file a problem sits: a CSV line or a spreadsheet row
 /// (both 1-based, as an editor or a spreadsheet shows them).
@@ -32,7 +31,7 @@ impl std::fmt::Display for Place {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ImportError {
     /// A parameter is out of range.
-    #[error("invalid parameter {0}")]
+    #[error(transparent)]
     Param(#[from] ParamError),
     /// The file extension is not one the importer reads.
     #[error(
@@ -102,7 +101,7 @@ pub enum ImportError {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ProcessError {
     /// A parameter is out of range.
-    #[error("invalid parameter {0}")]
+    #[error(transparent)]
     Param(#[from] ParamError),
     /// The record itself is inconsistent (lengths, non-finite values, set-up).
     #[error("bad record: {0}")]

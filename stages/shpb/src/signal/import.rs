@@ -11,6 +11,7 @@ use super::error::ImportError;
 use super::import_params::ImportParams;
 use super::table::{read_csv, read_workbook, Columns, Wanted};
 use crate::BarRecord;
+use frostrock_params::Validate;
 
 /// Fewest data rows a record may have.
 pub const MIN_SAMPLES: usize = 64;

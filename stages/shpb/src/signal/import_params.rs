@@ -6,8 +6,9 @@
 //! (pipelines/data/README.md): steel bars Φ20 mm, E 210 GPa, 7,800 kg/m³,
 //! gauges 1,018 mm and 741 mm from the specimen, specimen Φ10 × 4 mm.
 
-use super::error::{check_range, ParamError};
+use super::error::ParamError;
 use crate::{BarProps, BarSetup, SpecimenGeometry};
+use frostrock_params::{check_not_blank, key, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -94,23 +95,23 @@ impl BridgeType {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct BarParams {
-    /// Young's modulus, GPa (default [`DEFAULT_BAR_MODULUS_GPA`]); 1 to 1,000.
+    /// Young's modulus, GPa.
     #[schemars(range(min = 1.0, max = 1000.0))]
     pub modulus_gpa: f64,
-    /// Density, kg/m³; 500 to 25,000. Give this or `wave_speed_m_s` (or both,
-    /// agreeing within 1 %); with neither, [`DEFAULT_BAR_DENSITY_KG_M3`].
+    /// Density, kg/m³. Give this or `wave_speed_m_s` (or both, agreeing within 1 %); with neither,
+    /// 7,800 kg/m³ (steel).
     #[schemars(range(min = 500.0, max = 25000.0))]
     pub density_kg_m3: Option<f64>,
-    /// One-dimensional wave speed C0 = sqrt(E/ρ), m/s; 500 to 20,000.
+    /// One-dimensional wave speed C0 = sqrt(E/ρ), m/s.
     #[schemars(range(min = 500.0, max = 20000.0))]
     pub wave_speed_m_s: Option<f64>,
-    /// Diameter, mm (default [`DEFAULT_BAR_DIAMETER_MM`]); 1 to 500.
+    /// Diameter, mm.
     #[schemars(range(min = 1.0, max = 500.0))]
     pub diameter_mm: f64,
-    /// Poisson's ratio (default [`DEFAULT_BAR_POISSON`]); 0.1 to 0.49.
+    /// Poisson's ratio.
     #[schemars(range(min = 0.1, max = 0.49))]
     pub poisson_ratio: f64,
-    /// Length, mm (0 = not known); 0 to 100,000.
+    /// Length, mm (0 = not known).
     #[schemars(range(min = 0.0, max = 100000.0))]
     pub length_mm: f64,
 }
@@ -129,21 +130,14 @@ impl Default for BarParams {
 }
 
 impl BarParams {
-    /// Check ranges; `prefix` is the TOML table (`incident_bar`).
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("modulus_gpa"), self.modulus_gpa, 1.0, 1000.0)?;
-        if let Some(rho) = self.density_kg_m3 {
-            check_range(&f("density_kg_m3"), rho, 500.0, 25000.0)?;
-        }
-        if let Some(c) = self.wave_speed_m_s {
-            check_range(&f("wave_speed_m_s"), c, 500.0, 20000.0)?;
-        }
+    /// The rule of a bar: a density and a wave speed given together agree
+    /// with the modulus; `at` is the bar's table (`incident_bar`).
+    pub fn rules(&self, at: &str) -> Result<(), ParamError> {
         if let (Some(rho), Some(c)) = (self.density_kg_m3, self.wave_speed_m_s) {
             let c_from_rho = (self.modulus_gpa * 1e9 / rho).sqrt();
             if ((c_from_rho - c) / c).abs() > DENSITY_SPEED_TOLERANCE {
                 return Err(ParamError::new(
-                    f("wave_speed_m_s"),
+                    key(at, "wave_speed_m_s"),
                     format!(
                         "disagrees with density_kg_m3 = {rho} and modulus_gpa = {}: sqrt(E/ρ) = {c_from_rho:.1} m/s, given {c} m/s (more than 1 % apart; give one of the two)",
                         self.modulus_gpa
@@ -151,9 +145,7 @@ impl BarParams {
                 ));
             }
         }
-        check_range(&f("diameter_mm"), self.diameter_mm, 1.0, 500.0)?;
-        check_range(&f("poisson_ratio"), self.poisson_ratio, 0.1, 0.49)?;
-        check_range(&f("length_mm"), self.length_mm, 0.0, 100000.0)
+        Ok(())
     }
 
     /// Density in kg/m³: given, or from the wave speed (ρ = E/C0²), or the default.
@@ -187,50 +179,50 @@ pub struct ImportParams {
     pub file: String,
     /// Workbook sheet to read ("" = the first sheet). Ignored for text files.
     pub sheet: String,
-    /// Header of the time column (default [`DEFAULT_TIME_COLUMN`]).
+    /// Header of the time column.
     pub time_column: String,
-    /// Header of the incident-bar gauge column (default [`DEFAULT_INCIDENT_COLUMN`]).
+    /// Header of the incident-bar gauge column.
     pub incident_column: String,
-    /// Header of the transmission-bar gauge column (default [`DEFAULT_TRANSMISSION_COLUMN`]).
+    /// Header of the transmission-bar gauge column.
     pub transmission_column: String,
-    /// Factor from the time column's unit to seconds (1 for s, 1e-6 for µs); 1e-12 to 1.
+    /// Factor from the time column's unit to seconds (1 for s, 1e-6 for µs).
     #[schemars(range(min = 1e-12, max = 1.0))]
     pub time_scale_s: f64,
-    /// What the gauge columns hold (default volts).
+    /// What the gauge columns hold.
     pub units: SignalUnits,
-    /// Calibrated strain per volt of amplifier output, 1/V (1e-9 to 1). When
+    /// Calibrated strain per volt of amplifier output, 1/V. When
     /// given (with `units = "volts"`) it is used directly and the bridge
     /// fields are ignored.
     #[schemars(range(min = 1e-9, max = 1.0))]
     pub strain_per_volt: Option<f64>,
-    /// Gauge factor GF (default [`DEFAULT_GAUGE_FACTOR`]); 0.5 to 200.
+    /// Gauge factor GF.
     #[schemars(range(min = 0.5, max = 200.0))]
     pub gauge_factor: f64,
-    /// Bridge wiring (default half).
+    /// Bridge wiring.
     pub bridge: BridgeType,
-    /// Bridge excitation voltage, V (default [`DEFAULT_EXCITATION_V`]); 0.1 to 30.
+    /// Bridge excitation voltage, V.
     #[schemars(range(min = 0.1, max = 30.0))]
     pub excitation_v: f64,
-    /// Amplifier gain G (default [`DEFAULT_AMPLIFIER_GAIN`]); 0.01 to 100,000.
+    /// Amplifier gain G.
     #[schemars(range(min = 0.01, max = 100000.0))]
     pub amplifier_gain: f64,
     /// Multiply both channels by -1 so that compression is positive (the
-    /// recorder of the epoxy test shows compression negative). Default true.
+    /// recorder of the epoxy test shows compression negative).
     pub flip_sign: bool,
     /// The incident bar.
     pub incident_bar: BarParams,
     /// The transmission bar.
     pub transmission_bar: BarParams,
-    /// Incident gauge to incident-bar/specimen face, mm (default [`DEFAULT_INCIDENT_GAUGE_MM`]); 1 to 50,000.
+    /// Incident gauge to incident-bar/specimen face, mm.
     #[schemars(range(min = 1.0, max = 50000.0))]
     pub incident_gauge_to_specimen_mm: f64,
-    /// Specimen/transmission-bar face to transmission gauge, mm (default [`DEFAULT_TRANSMISSION_GAUGE_MM`]); 1 to 50,000.
+    /// Specimen/transmission-bar face to transmission gauge, mm.
     #[schemars(range(min = 1.0, max = 50000.0))]
     pub transmission_gauge_to_specimen_mm: f64,
-    /// Specimen length along the bar axis, mm (default [`DEFAULT_SPECIMEN_LENGTH_MM`]); 0.1 to 1,000.
+    /// Specimen length along the bar axis, mm.
     #[schemars(range(min = 0.1, max = 1000.0))]
     pub specimen_length_mm: f64,
-    /// Specimen diameter, mm (default [`DEFAULT_SPECIMEN_DIAMETER_MM`]); 0.1 to 1,000.
+    /// Specimen diameter, mm.
     #[schemars(range(min = 0.1, max = 1000.0))]
     pub specimen_diameter_mm: f64,
 }
@@ -264,43 +256,21 @@ impl Default for ImportParams {
     }
 }
 
-impl ImportParams {
-    /// Check every range and cross-field rule.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        for (k, v) in [
-            ("time_column", &self.time_column),
-            ("incident_column", &self.incident_column),
-            ("transmission_column", &self.transmission_column),
-        ] {
-            if v.trim().is_empty() {
-                return Err(ParamError::new(
-                    k,
-                    "must name a column, got an empty string",
-                ));
-            }
-        }
-        check_range("time_scale_s", self.time_scale_s, 1e-12, 1.0)?;
-        if let Some(k) = self.strain_per_volt {
-            check_range("strain_per_volt", k, 1e-9, 1.0)?;
-        }
-        check_range("gauge_factor", self.gauge_factor, 0.5, 200.0)?;
-        check_range("excitation_v", self.excitation_v, 0.1, 30.0)?;
-        check_range("amplifier_gain", self.amplifier_gain, 0.01, 100000.0)?;
-        self.incident_bar.validate("incident_bar")?;
-        self.transmission_bar.validate("transmission_bar")?;
-        check_range(
-            "incident_gauge_to_specimen_mm",
-            self.incident_gauge_to_specimen_mm,
-            1.0,
-            50000.0,
+impl Validate for ImportParams {
+    /// Column names that name a column, the bars' rules, and each gauge on
+    /// its bar (when the bar's length is known).
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        check_not_blank(
+            at,
+            [
+                ("time_column", self.time_column.as_str()),
+                ("incident_column", &self.incident_column),
+                ("transmission_column", &self.transmission_column),
+            ],
         )?;
-        check_range(
-            "transmission_gauge_to_specimen_mm",
-            self.transmission_gauge_to_specimen_mm,
-            1.0,
-            50000.0,
-        )?;
-        for (key, gauge, bar) in [
+        self.incident_bar.rules(&key(at, "incident_bar"))?;
+        self.transmission_bar.rules(&key(at, "transmission_bar"))?;
+        for (k, gauge, bar) in [
             (
                 "incident_gauge_to_specimen_mm",
                 self.incident_gauge_to_specimen_mm,
@@ -314,7 +284,7 @@ impl ImportParams {
         ] {
             if bar.length_mm > 0.0 && gauge >= bar.length_mm {
                 return Err(ParamError::new(
-                    key,
+                    key(at, k),
                     format!(
                         "the gauge ({gauge} mm from the specimen) must lie on the bar ({} mm long)",
                         bar.length_mm
@@ -322,15 +292,11 @@ impl ImportParams {
                 ));
             }
         }
-        check_range("specimen_length_mm", self.specimen_length_mm, 0.1, 1000.0)?;
-        check_range(
-            "specimen_diameter_mm",
-            self.specimen_diameter_mm,
-            0.1,
-            1000.0,
-        )
+        Ok(())
     }
+}
 
+impl ImportParams {
     /// Strain per unit of the gauge columns: `strain_per_volt`, or for volts
     /// the bridge formula `1/(G·k·GF·V_ex)` ([`BridgeType`]), 1 for strain, 1e-6 for microstrain.
     pub fn strain_per_unit(&self, bar: &BarParams) -> f64 {

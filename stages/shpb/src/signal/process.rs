@@ -21,6 +21,7 @@ use super::pulse::{detect_incident, mean_std, move_wave};
 use super::summary::{argmax, force_balance, summarise};
 use super::waves::specimen_curves;
 use crate::{BarProps, BarRecord};
+use frostrock_params::Validate;
 
 /// Shortest window the processing accepts, samples.
 const MIN_WINDOW_SAMPLES: usize = 16;

@@ -1,7 +1,8 @@
 //! Parameters of `shpb.process`: pulse detection, windowing, dispersion
 //! correction and the fractions that define the reported figures.
 
-use super::error::{check_range, ParamError};
+use super::error::ParamError;
+use frostrock_params::{key, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -33,48 +34,41 @@ pub const DEFAULT_MODULUS_HI_FRACTION: f64 = 0.7;
 #[serde(deny_unknown_fields, default)]
 pub struct ProcessParams {
     /// Correct the bars' Pochhammer-Chree dispersion when moving the waves
-    /// from the gauges to the specimen faces (default false: shift by `L/C0`).
+    /// from the gauges to the specimen faces (false: shift by `L/C0`).
     pub dispersion_correction: bool,
-    /// Pulse start threshold as a fraction of the incident peak (default
-    /// [`DEFAULT_TRIGGER_FRACTION`]); 0.005 to 0.5.
+    /// Pulse start threshold as a fraction of the incident peak.
     #[schemars(range(min = 0.005, max = 0.5))]
     pub trigger_fraction: f64,
-    /// Pulse start threshold in standard deviations of the pre-trigger noise
-    /// (default [`DEFAULT_NOISE_SIGMAS`]); the larger of the two thresholds is used; 1 to 50.
+    /// Pulse start threshold in standard deviations of the pre-trigger noise; the larger of the two
+    /// thresholds is used.
     #[schemars(range(min = 1.0, max = 50.0))]
     pub noise_sigmas: f64,
-    /// Analysis window at the specimen faces, µs; 0 = the incident pulse's
-    /// own duration (default [`DEFAULT_WINDOW_US`]); 0 to 100,000.
+    /// Analysis window at the specimen faces, µs; 0 = the incident pulse's own duration.
     #[schemars(range(min = 0.0, max = 100000.0))]
     pub window_us: f64,
-    /// The window opens this long before the detected pulse foot, so the
-    /// whole rise is integrated into the strain (the foot, a straight-line
-    /// extrapolation of the rise, lies a little after the true start of a
-    /// rounded rise; baseline-free samples before it add nothing), µs
-    /// (default [`DEFAULT_LEAD_US`]); 0 to 1,000.
+    /// The window opens this long before the detected pulse foot, so the whole rise is integrated
+    /// into the strain (the foot, a straight-line extrapolation of the rise, lies a little after
+    /// the true start of a rounded rise; baseline-free samples before it add nothing), µs.
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub lead_us: f64,
-    /// Samples this close before the pulse start are left out of the
-    /// baseline, µs (default [`DEFAULT_PRETRIGGER_GUARD_US`]); 0 to 10,000.
+    /// Samples this close before the pulse start are left out of the baseline, µs.
     #[schemars(range(min = 0.0, max = 10000.0))]
     pub pretrigger_guard_us: f64,
-    /// The force-balance index is evaluated where the mean face force is at
-    /// least this fraction of its peak (default [`DEFAULT_BALANCE_THRESHOLD_FRACTION`]); 0.01 to 0.9.
+    /// The force-balance index is evaluated where the mean face force is at least this fraction of
+    /// its peak.
     #[schemars(range(min = 0.01, max = 0.9))]
     pub balance_threshold_fraction: f64,
-    /// Mean force-balance index before the peak above which a note warns of
-    /// poor equilibrium (default [`DEFAULT_EQUILIBRIUM_TOLERANCE`]); 0.001 to 1.
+    /// Mean force-balance index before the peak above which a note warns of poor equilibrium.
     #[schemars(range(min = 0.001, max = 1.0))]
     pub equilibrium_tolerance: f64,
-    /// The mean strain rate is taken over the contiguous time around the
-    /// peak where stress ≥ this fraction of the peak (default [`DEFAULT_RATE_WINDOW_FRACTION`]); 0.1 to 0.99.
+    /// The mean strain rate is taken over the contiguous time around the peak where stress ≥ this
+    /// fraction of the peak.
     #[schemars(range(min = 0.1, max = 0.99))]
     pub rate_window_fraction: f64,
-    /// Lower end of the dynamic-modulus fit, fraction of peak stress on the
-    /// loading branch (default [`DEFAULT_MODULUS_LO_FRACTION`]); 0.01 to 0.98.
+    /// Lower end of the dynamic-modulus fit, fraction of peak stress on the loading branch.
     #[schemars(range(min = 0.01, max = 0.98))]
     pub modulus_lo_fraction: f64,
-    /// Upper end of the dynamic-modulus fit (default [`DEFAULT_MODULUS_HI_FRACTION`]); 0.02 to 0.99, above `modulus_lo_fraction`.
+    /// Upper end of the dynamic-modulus fit, above `modulus_lo_fraction`.
     #[schemars(range(min = 0.02, max = 0.99))]
     pub modulus_hi_fraction: f64,
 }
@@ -97,36 +91,12 @@ impl Default for ProcessParams {
     }
 }
 
-impl ProcessParams {
-    /// Check every range and that the modulus window is ordered.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("trigger_fraction", self.trigger_fraction, 0.005, 0.5)?;
-        check_range("noise_sigmas", self.noise_sigmas, 1.0, 50.0)?;
-        check_range("window_us", self.window_us, 0.0, 100000.0)?;
-        check_range(
-            "pretrigger_guard_us",
-            self.pretrigger_guard_us,
-            0.0,
-            10000.0,
-        )?;
-        check_range(
-            "balance_threshold_fraction",
-            self.balance_threshold_fraction,
-            0.01,
-            0.9,
-        )?;
-        check_range(
-            "equilibrium_tolerance",
-            self.equilibrium_tolerance,
-            0.001,
-            1.0,
-        )?;
-        check_range("rate_window_fraction", self.rate_window_fraction, 0.1, 0.99)?;
-        check_range("modulus_lo_fraction", self.modulus_lo_fraction, 0.01, 0.98)?;
-        check_range("modulus_hi_fraction", self.modulus_hi_fraction, 0.02, 0.99)?;
+impl Validate for ProcessParams {
+    /// The modulus window is ordered.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
         if self.modulus_hi_fraction <= self.modulus_lo_fraction {
             return Err(ParamError::new(
-                "modulus_hi_fraction",
+                key(at, "modulus_hi_fraction"),
                 format!(
                     "must be above modulus_lo_fraction = {}, got {}",
                     self.modulus_lo_fraction, self.modulus_hi_fraction

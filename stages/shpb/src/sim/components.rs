@@ -2,8 +2,9 @@
 //! recorder and solver. Units are the ones users think in (mm, GPa, MPa, µs),
 //! converted to SI by methods; defaults live in named consts.
 
-use super::error::{check_range, ParamError};
+use super::error::ParamError;
 use crate::BarProps;
+use frostrock_params::key;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -74,33 +75,32 @@ pub enum Expansion {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct GunParams {
-    /// Gas expansion law; default `adiabatic`.
+    /// Gas expansion law.
     pub expansion: Expansion,
-    /// Reservoir volume V0, L; (0.01, 1000], default [`DEFAULT_GUN_CHAMBER_VOLUME_L`].
+    /// Reservoir volume V0, L.
     #[schemars(range(min = 0.01, max = 1000.0))]
     pub chamber_volume_l: f64,
-    /// Drive length of the striker in the barrel L, mm; [10, 10000], default [`DEFAULT_GUN_BARREL_LENGTH_MM`].
+    /// Drive length of the striker in the barrel L, mm.
     #[schemars(range(min = 10.0, max = 10000.0))]
     pub barrel_length_mm: f64,
-    /// Bore diameter, mm; [1, 200], default [`DEFAULT_GUN_BORE_DIAMETER_MM`].
+    /// Bore diameter, mm.
     #[schemars(range(min = 1.0, max = 200.0))]
     pub bore_diameter_mm: f64,
-    /// Efficiency η, fraction of net gas work reaching the striker; (0, 1], default [`DEFAULT_GUN_EFFICIENCY`].
-    #[schemars(range(min = 0.0, max = 1.0))]
+    /// Efficiency η, fraction of net gas work reaching the striker.
+    #[schemars(range(min = 1e-6, max = 1.0))]
     pub efficiency: f64,
-    /// Sliding friction force F_f on the striker, N; [0, 1e5], default [`DEFAULT_GUN_FRICTION_N`].
+    /// Sliding friction force F_f on the striker, N.
     #[schemars(range(min = 0.0, max = 100000.0))]
     pub friction_force_n: f64,
-    /// Rated maximum gauge pressure, MPa; (0, 100], default [`DEFAULT_GUN_MAX_PRESSURE_MPA`].
-    /// A gas pressure above it is an error.
-    #[schemars(range(min = 0.0, max = 100.0))]
+    /// Rated maximum gauge pressure, MPa. A gas pressure above it is an error.
+    #[schemars(range(min = 1e-6, max = 100.0))]
     pub max_pressure_mpa: f64,
-    /// Atmospheric pressure ahead of the striker, kPa; [1, 200], default [`DEFAULT_ATMOSPHERIC_PRESSURE_KPA`]
-    /// (about 57 kPa at the study's 4,800 m).
+    /// Atmospheric pressure ahead of the striker, kPa (the default is sea
+    /// level's; about 57 kPa at the study's 4,800 m).
     #[schemars(range(min = 1.0, max = 200.0))]
     pub atmospheric_pressure_kpa: f64,
-    /// Heat-capacity ratio γ of the gas (adiabatic only); (1, 1.7], default [`DEFAULT_HEAT_CAPACITY_RATIO`].
-    #[schemars(range(min = 1.0, max = 1.7))]
+    /// Heat-capacity ratio γ of the gas (adiabatic only).
+    #[schemars(range(min = 1.000001, max = 1.7))]
     pub heat_capacity_ratio: f64,
 }
 
@@ -138,51 +138,29 @@ impl GunParams {
     pub fn atmospheric_pressure_pa(&self) -> f64 {
         self.atmospheric_pressure_kpa * 1e3
     }
-    /// Check every range.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("chamber_volume_l"), self.chamber_volume_l, 0.01, 1000.0)?;
-        check_range(&f("barrel_length_mm"), self.barrel_length_mm, 10.0, 10000.0)?;
-        check_range(&f("bore_diameter_mm"), self.bore_diameter_mm, 1.0, 200.0)?;
-        check_range(&f("efficiency"), self.efficiency, 1e-6, 1.0)?;
-        check_range(&f("friction_force_n"), self.friction_force_n, 0.0, 1e5)?;
-        check_range(&f("max_pressure_mpa"), self.max_pressure_mpa, 1e-6, 100.0)?;
-        check_range(
-            &f("atmospheric_pressure_kpa"),
-            self.atmospheric_pressure_kpa,
-            1.0,
-            200.0,
-        )?;
-        check_range(
-            &f("heat_capacity_ratio"),
-            self.heat_capacity_ratio,
-            1.0 + 1e-6,
-            1.7,
-        )
-    }
 }
 
 /// An elastic rod: the striker, or a bar with its strain gauge.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RodParams {
-    /// Length, mm; [10, 20000]. Default [`DEFAULT_BAR_LENGTH_MM`] (bars), [`DEFAULT_STRIKER_LENGTH_MM`] (striker).
+    /// Length, mm.
     #[schemars(range(min = 10.0, max = 20000.0))]
     pub length_mm: f64,
-    /// Diameter, mm; [1, 200], default [`DEFAULT_BAR_DIAMETER_MM`].
+    /// Diameter, mm.
     #[schemars(range(min = 1.0, max = 200.0))]
     pub diameter_mm: f64,
-    /// Young's modulus, GPa; [0.1, 1000], default [`DEFAULT_BAR_MODULUS_GPA`].
+    /// Young's modulus, GPa.
     #[schemars(range(min = 0.1, max = 1000.0))]
     pub modulus_gpa: f64,
-    /// Density, kg/m³; [100, 25000], default [`DEFAULT_BAR_DENSITY_KG_M3`].
+    /// Density, kg/m³.
     #[schemars(range(min = 100.0, max = 25000.0))]
     pub density_kg_m3: f64,
-    /// Poisson's ratio (dispersion only); [0, 0.49], default [`DEFAULT_BAR_POISSON`].
+    /// Poisson's ratio (dispersion only).
     #[schemars(range(min = 0.0, max = 0.49))]
     pub poisson_ratio: f64,
-    /// Distance from the strain gauge to the specimen face, mm; (0, length).
-    /// Default [`DEFAULT_GAUGE_TO_SPECIMEN_MM`]; ignored for the striker.
+    /// Distance from the strain gauge to the specimen face, mm, inside the
+    /// bar (above 0, below `length_mm`); ignored for the striker.
     #[schemars(range(min = 0.0, max = 20000.0))]
     pub gauge_to_specimen_mm: f64,
 }
@@ -223,19 +201,11 @@ impl RodParams {
         let p = self.props();
         p.density_kg_m3 * p.area_m2() * p.length_m
     }
-    /// Check every range; `with_gauge` also checks the gauge position.
-    pub fn validate(&self, prefix: &str, with_gauge: bool) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("length_mm"), self.length_mm, 10.0, 20000.0)?;
-        check_range(&f("diameter_mm"), self.diameter_mm, 1.0, 200.0)?;
-        check_range(&f("modulus_gpa"), self.modulus_gpa, 0.1, 1000.0)?;
-        check_range(&f("density_kg_m3"), self.density_kg_m3, 100.0, 25000.0)?;
-        check_range(&f("poisson_ratio"), self.poisson_ratio, 0.0, 0.49)?;
-        if with_gauge
-            && !(self.gauge_to_specimen_mm > 0.0 && self.gauge_to_specimen_mm < self.length_mm)
-        {
+    /// The rule of a bar's gauge: inside the bar, `at` the bar's table.
+    pub fn gauge_on_bar(&self, at: &str) -> Result<(), ParamError> {
+        if !(self.gauge_to_specimen_mm > 0.0 && self.gauge_to_specimen_mm < self.length_mm) {
             return Err(ParamError::new(
-                f("gauge_to_specimen_mm"),
+                key(at, "gauge_to_specimen_mm"),
                 format!(
                     "must be in (0, length_mm = {}), got {}",
                     self.length_mm, self.gauge_to_specimen_mm
@@ -251,23 +221,23 @@ impl RodParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ShaperParams {
-    /// Initial thickness h0, mm; [0.05, 20], default [`DEFAULT_SHAPER_THICKNESS_MM`].
+    /// Initial thickness h0, mm.
     #[schemars(range(min = 0.05, max = 20.0))]
     pub thickness_mm: f64,
-    /// Initial diameter d0, mm; [1, 200], default [`DEFAULT_SHAPER_DIAMETER_MM`].
+    /// Initial diameter d0, mm, at most the incident bar's.
     #[schemars(range(min = 1.0, max = 200.0))]
     pub diameter_mm: f64,
-    /// Young's modulus (elastic loading/unloading), GPa; [0.01, 1000], default [`DEFAULT_SHAPER_MODULUS_GPA`].
+    /// Young's modulus (elastic loading/unloading), GPa.
     #[schemars(range(min = 0.01, max = 1000.0))]
     pub modulus_gpa: f64,
-    /// Initial yield stress σ_y, MPa; [0, 5000], default [`DEFAULT_SHAPER_YIELD_MPA`].
+    /// Initial yield stress σ_y, MPa.
     #[schemars(range(min = 0.0, max = 5000.0))]
     pub yield_stress_mpa: f64,
-    /// Hardening coefficient K of σ = σ_y + K·ε_p^n, MPa; [0, 5000], default [`DEFAULT_SHAPER_HARDENING_MPA`].
+    /// Hardening coefficient K of σ = σ_y + K·ε_p^n, MPa.
     #[schemars(range(min = 0.0, max = 5000.0))]
     pub hardening_mpa: f64,
-    /// Hardening exponent n; (0, 1], default [`DEFAULT_SHAPER_HARDENING_EXPONENT`].
-    #[schemars(range(min = 0.0, max = 1.0))]
+    /// Hardening exponent n.
+    #[schemars(range(min = 0.001, max = 1.0))]
     pub hardening_exponent: f64,
 }
 
@@ -284,28 +254,15 @@ impl Default for ShaperParams {
     }
 }
 
-impl ShaperParams {
-    /// Check every range.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("thickness_mm"), self.thickness_mm, 0.05, 20.0)?;
-        check_range(&f("diameter_mm"), self.diameter_mm, 1.0, 200.0)?;
-        check_range(&f("modulus_gpa"), self.modulus_gpa, 0.01, 1000.0)?;
-        check_range(&f("yield_stress_mpa"), self.yield_stress_mpa, 0.0, 5000.0)?;
-        check_range(&f("hardening_mpa"), self.hardening_mpa, 0.0, 5000.0)?;
-        check_range(&f("hardening_exponent"), self.hardening_exponent, 1e-3, 1.0)
-    }
-}
-
 /// The data recorder on the gauges.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RecorderParams {
-    /// Sampling rate, MHz; [0.01, 1000], default [`DEFAULT_SAMPLE_RATE_MHZ`].
+    /// Sampling rate, MHz.
     #[schemars(range(min = 0.01, max = 1000.0))]
     pub sample_rate_mhz: f64,
-    /// Record length from the impact, µs; [1, 1e5]. Default `None`: long
-    /// enough for the reflected and transmitted pulses to pass their gauges.
+    /// Record length from the impact, µs; none: long enough for the
+    /// reflected and transmitted pulses to pass their gauges.
     #[schemars(range(min = 1.0, max = 100000.0))]
     pub duration_us: Option<f64>,
 }
@@ -323,12 +280,11 @@ impl Default for RecorderParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverParams {
-    /// Largest time step Δt, ns; [1, 10000], default [`DEFAULT_TIME_STEP_NS`]. The
-    /// step used is `L_striker/(C0·N)`, N the smallest whole number of striker
+    /// Largest time step Δt, ns. The step used is `L_striker/(C0·N)`, N the smallest whole number of striker
     /// cells with a step not above this; bars have Δx = C0·Δt (CFL 1).
     #[schemars(range(min = 1.0, max = 10000.0))]
     pub time_step_ns: f64,
-    /// Cells of the `wave` specimen; [0, 2000], default [`DEFAULT_SPECIMEN_CELLS`]. 0 picks
+    /// Cells of the `wave` specimen; 0 picks
     /// the most cells (up to 1,000) with Courant number `Cs·Δt/Δx ≤ 0.9` without
     /// substeps: near-exact linear waves, but once the specimen fails the tiny
     /// fragments of a fine mesh give sub-µs force spikes; fewer cells run faster

@@ -25,6 +25,7 @@ use super::shaper::Shaper;
 use super::specimen::{Coupling, ElasticSpecimen, LumpedSpecimen, Specimen, WaveSpecimen};
 use crate::signal::pochhammer::PhaseVelocityTable;
 use crate::BarProps;
+use frostrock_params::Validate;
 
 /// Largest number of time steps accepted.
 const MAX_STEPS: usize = 20_000_000;

@@ -3,7 +3,8 @@
 //! [`SpecimenModel`]. Pipeline units (MPa, mm, GPa, µs); SI by methods.
 
 use super::components::{GunParams, RecorderParams, RodParams, ShaperParams, SolverParams};
-use super::error::{check_range, ParamError};
+use super::error::ParamError;
+use frostrock_params::{key, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -64,37 +65,38 @@ impl SpecimenModel {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SpecimenParams {
-    /// Length along the bar axis, mm; [0.01, 1000], default [`DEFAULT_SPECIMEN_LENGTH_MM`].
+    /// Length along the bar axis, mm.
     #[schemars(range(min = 0.01, max = 1000.0))]
     pub length_mm: f64,
-    /// Diameter, mm; [1, 500], default [`DEFAULT_SPECIMEN_DIAMETER_MM`].
+    /// Diameter, mm.
     #[schemars(range(min = 1.0, max = 500.0))]
     pub diameter_mm: f64,
-    /// Density, kg/m³; [100, 25000], default [`DEFAULT_SPECIMEN_DENSITY_KG_M3`].
+    /// Density, kg/m³.
     #[schemars(range(min = 100.0, max = 25000.0))]
     pub density_kg_m3: f64,
-    /// Static Young's modulus E, GPa; [0.001, 1e5], default [`DEFAULT_SPECIMEN_MODULUS_GPA`].
+    /// Static Young's modulus E, GPa.
     #[schemars(range(min = 0.001, max = 100000.0))]
     pub modulus_gpa: f64,
-    /// Static peak strength σ_c, MPa; [0.01, 1e4], default [`DEFAULT_SPECIMEN_STRENGTH_MPA`].
+    /// Static peak strength σ_c, MPa.
     #[schemars(range(min = 0.01, max = 10000.0))]
     pub strength_mpa: f64,
-    /// Static strain at peak ε_c, 1; (σ_c/E·1.01, σ_c/E·e^10), default [`DEFAULT_SPECIMEN_STRAIN_AT_PEAK`].
+    /// Static strain at peak ε_c, 1; with damage, between 1.01 and e^10
+    /// times strength/modulus.
     #[schemars(range(min = 0.0, max = 1.0))]
     pub strain_at_peak: f64,
-    /// Damage on (`true`, default) or a linear elastic law (`false`).
+    /// Damage on (`true`) or a linear elastic law (`false`).
     pub damage: bool,
-    /// Rate coefficient k of RDIF = 1 + k·ε̇^n (ε̇ in 1/s), s^n; [0, 10], default [`DEFAULT_RATE_COEFFICIENT`].
+    /// Rate coefficient k of RDIF = 1 + k·ε̇^n (ε̇ in 1/s), s^n.
     #[schemars(range(min = 0.0, max = 10.0))]
     pub rate_coefficient: f64,
-    /// Rate exponent n; (0, 3], default [`DEFAULT_RATE_EXPONENT`].
-    #[schemars(range(min = 0.0, max = 3.0))]
+    /// Rate exponent n.
+    #[schemars(range(min = 0.001, max = 3.0))]
     pub rate_exponent: f64,
-    /// Relaxation time τ of the rate seen by the law, µs; [0, 1000], default [`DEFAULT_RATE_TIME_US`].
+    /// Relaxation time τ of the rate seen by the law, µs.
     #[schemars(range(min = 0.0, max = 1000.0))]
     pub rate_time_us: f64,
-    /// Residual stiffness fraction r of fully crushed rock (damage ≤ 1 - r); [0, 0.5], default
-    /// [`DEFAULT_RESIDUAL_STIFFNESS`]. 0 lets a crushed cell carry nothing.
+    /// Residual stiffness fraction r of fully crushed rock (damage ≤ 1 - r);
+    /// 0 lets a crushed cell carry nothing.
     #[schemars(range(min = 0.0, max = 0.5))]
     pub residual_stiffness: f64,
 }
@@ -135,24 +137,18 @@ impl SpecimenParams {
     pub fn impedance_kg_s(&self) -> f64 {
         self.density_kg_m3 * self.wave_speed_m_s() * self.area_m2()
     }
-    /// Check every range and the peak rule `E·ε_c > σ_c`.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("length_mm"), self.length_mm, 0.01, 1000.0)?;
-        check_range(&f("diameter_mm"), self.diameter_mm, 1.0, 500.0)?;
-        check_range(&f("density_kg_m3"), self.density_kg_m3, 100.0, 25000.0)?;
-        check_range(&f("modulus_gpa"), self.modulus_gpa, 0.001, 1e5)?;
-        check_range(&f("strength_mpa"), self.strength_mpa, 0.01, 1e4)?;
-        check_range(&f("rate_coefficient"), self.rate_coefficient, 0.0, 10.0)?;
-        check_range(&f("rate_exponent"), self.rate_exponent, 1e-3, 3.0)?;
-        check_range(&f("rate_time_us"), self.rate_time_us, 0.0, 1000.0)?;
-        check_range(&f("residual_stiffness"), self.residual_stiffness, 0.0, 0.5)?;
+}
+
+impl Validate for SpecimenParams {
+    /// With damage, the peak rule: ε_c between 1.01 and e^10 times σ_c/E
+    /// (a Weibull shape of 0.1 to 100).
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
         if self.damage {
             let lin = self.strength_mpa / (self.modulus_gpa * 1e3);
             let (lo, hi) = (lin * 1.01, (lin * 10f64.exp()).min(1.0));
             if !(self.strain_at_peak >= lo && self.strain_at_peak <= hi) {
                 return Err(ParamError::new(
-                    f("strain_at_peak"),
+                    key(at, "strain_at_peak"),
                     format!(
                         "must be in [{lo:.5}, {hi:.5}] (1.01 to e^10 times strength/modulus = {lin:.5}, \
                          Weibull shape 0.1..100), got {}",
@@ -183,20 +179,19 @@ pub const DEFAULT_DEM_RELAX_STEPS: u64 = 5000;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DemParams {
-    /// Local damping α during the impact; [0, 0.99], default [`DEFAULT_DEM_DAMPING`].
+    /// Local damping α during the impact.
     #[schemars(range(min = 0.0, max = 0.99))]
     pub damping: f64,
-    /// Fraction of the critical DEM time step used; [0.01, 1], default [`DEFAULT_DEM_TIME_STEP_SAFETY`].
+    /// Fraction of the critical DEM time step used.
     #[schemars(range(min = 0.01, max = 1.0))]
     pub time_step_safety: f64,
-    /// Largest DEM substeps per bar step; [1, 1e6], default [`DEFAULT_DEM_MAX_SUBSTEPS`].
+    /// Largest DEM substeps per bar step.
     #[schemars(range(min = 1, max = 1000000))]
     pub max_substeps: u64,
-    /// Unbalanced-force ratio ending the relaxation before the impact; [1e-8, 0.5],
-    /// default [`DEFAULT_DEM_RELAX_RATIO`].
+    /// Unbalanced-force ratio ending the relaxation before the impact.
     #[schemars(range(min = 1e-8, max = 0.5))]
     pub relax_ratio: f64,
-    /// Largest relaxation steps before the impact; [0, 1e7], default [`DEFAULT_DEM_RELAX_STEPS`].
+    /// Largest relaxation steps before the impact.
     #[schemars(range(min = 0, max = 10000000))]
     pub relax_steps: u64,
 }
@@ -213,55 +208,42 @@ impl Default for DemParams {
     }
 }
 
-impl DemParams {
-    /// Check every range.
-    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
-        let f = |k: &str| format!("{prefix}.{k}");
-        check_range(&f("damping"), self.damping, 0.0, 0.99)?;
-        check_range(&f("time_step_safety"), self.time_step_safety, 0.01, 1.0)?;
-        check_range(&f("max_substeps"), self.max_substeps as f64, 1.0, 1e6)?;
-        check_range(&f("relax_ratio"), self.relax_ratio, 1e-8, 0.5)?;
-        check_range(&f("relax_steps"), self.relax_steps as f64, 0.0, 1e7)
-    }
-}
-
 /// Parameters of the `shpb.impact` stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImpactParams {
-    /// Gauge pressure of the gun reservoir, MPa; [0, gun.max_pressure_mpa], default
-    /// [`DEFAULT_GAS_PRESSURE_MPA`]. Ignored when `striker_velocity_m_s` is set.
+    /// Gauge pressure of the gun reservoir, MPa, at most `gun.max_pressure_mpa`.
+    /// Ignored when `striker_velocity_m_s` is set.
     #[schemars(range(min = 0.0, max = 100.0))]
     pub gas_pressure_mpa: f64,
-    /// Striker impact velocity given directly, m/s; [0, 200]. Default `None`: from the gun.
+    /// Striker impact velocity given directly, m/s; none: from the gun.
     #[schemars(range(min = 0.0, max = 200.0))]
     pub striker_velocity_m_s: Option<f64>,
     /// The gas gun.
     pub gun: GunParams,
-    /// The striker (its gauge field is ignored); default 400 mm steel, Φ50 mm.
+    /// The striker (its gauge field is ignored).
     pub striker: RodParams,
-    /// The incident bar and its gauge; default 2,000 mm steel, Φ50 mm, gauge 1,000 mm from the specimen.
+    /// The incident bar and its gauge.
     pub incident_bar: RodParams,
-    /// The transmission bar and its gauge; default as the incident bar.
+    /// The transmission bar and its gauge.
     pub transmission_bar: RodParams,
-    /// The specimen; default the study's Φ25 × 50 mm frozen saturated sandstone.
+    /// The specimen (by default the study's frozen saturated sandstone).
     pub specimen: SpecimenParams,
-    /// Specimen model: `elastic`, `lumped` (default), `wave` or `dem` (a DEM
+    /// Specimen model: `elastic`, `lumped`, `wave` or `dem` (a DEM
     /// specimen supplied by the caller: the `dem_specimen` input in a
     /// pipeline, `sim::impact_with` in Rust).
     pub specimen_model: SpecimenModel,
-    /// Pulse shaper between striker and incident bar; default `None` (no shaper).
+    /// Pulse shaper between striker and incident bar; none: no shaper.
     pub pulse_shaper: Option<ShaperParams>,
-    /// Pochhammer-Chree dispersion between the specimen faces and the gauges; default `false`.
+    /// Pochhammer-Chree dispersion between the specimen faces and the gauges.
     pub dispersion: bool,
     /// The recorder.
     pub recorder: RecorderParams,
     /// Numerical resolution.
     pub solver: SolverParams,
     /// Knobs of the `dem` specimen model (damping, time_step_safety,
-    /// max_substeps, relax_ratio, relax_steps); default `None` (the DEM
-    /// defaults). Not serialised when absent, so the params of other models
-    /// keep their form.
+    /// max_substeps, relax_ratio, relax_steps); none: the DEM defaults. Not
+    /// serialised when absent, so the params of other models keep their form.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dem: Option<DemParams>,
 }
@@ -295,63 +277,40 @@ impl ImpactParams {
     pub fn sample_interval_s(&self) -> f64 {
         1e-6 / self.recorder.sample_rate_mhz
     }
+}
 
-    /// Check every range and cross-field rule.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        match self.striker_velocity_m_s {
-            Some(v) => check_range("striker_velocity_m_s", v, 0.0, 200.0)?,
-            None => {
-                self.gun.validate("gun")?;
-                let max = self.gun.max_pressure_mpa;
-                let p = self.gas_pressure_mpa;
-                if !(p.is_finite() && (0.0..=max).contains(&p)) {
-                    return Err(ParamError::new(
-                        "gas_pressure_mpa",
-                        format!(
-                            "{p} MPa is outside the gun's range [0, {max}] MPa \
-                             (gun.max_pressure_mpa); raise the rating only if the gun is rated for it"
-                        ),
-                    ));
-                }
+impl Validate for ImpactParams {
+    /// The gas pressure within the gun's rating (with no striker velocity
+    /// given), each gauge on its bar, the peak rule of the specimen, and a
+    /// shaper no wider than the incident bar.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        if self.striker_velocity_m_s.is_none() {
+            let max = self.gun.max_pressure_mpa;
+            let p = self.gas_pressure_mpa;
+            if !(0.0..=max).contains(&p) {
+                return Err(ParamError::new(
+                    key(at, "gas_pressure_mpa"),
+                    format!(
+                        "{p} MPa is outside the gun's range [0, {max}] MPa \
+                         (gun.max_pressure_mpa); raise the rating only if the gun is rated for it"
+                    ),
+                ));
             }
         }
-        self.striker.validate("striker", false)?;
-        self.incident_bar.validate("incident_bar", true)?;
-        self.transmission_bar.validate("transmission_bar", true)?;
-        self.specimen.validate("specimen")?;
+        self.incident_bar.gauge_on_bar(&key(at, "incident_bar"))?;
+        self.transmission_bar
+            .gauge_on_bar(&key(at, "transmission_bar"))?;
+        self.specimen.rules(&key(at, "specimen"))?;
         if let Some(s) = &self.pulse_shaper {
-            s.validate("pulse_shaper")?;
             if s.diameter_mm > self.incident_bar.diameter_mm {
                 return Err(ParamError::new(
-                    "pulse_shaper.diameter_mm",
+                    key(at, "pulse_shaper.diameter_mm"),
                     format!(
                         "must not exceed the incident bar diameter {} mm, got {}",
                         self.incident_bar.diameter_mm, s.diameter_mm
                     ),
                 ));
             }
-        }
-        check_range(
-            "recorder.sample_rate_mhz",
-            self.recorder.sample_rate_mhz,
-            0.01,
-            1000.0,
-        )?;
-        if let Some(d) = self.recorder.duration_us {
-            check_range("recorder.duration_us", d, 1.0, 1e5)?;
-        }
-        check_range("solver.time_step_ns", self.solver.time_step_ns, 1.0, 1e4)?;
-        if let Some(d) = &self.dem {
-            d.validate("dem")?;
-        }
-        if self.solver.specimen_cells > 2000 {
-            return Err(ParamError::new(
-                "solver.specimen_cells",
-                format!(
-                    "must be in [0, 2000] (0 = automatic), got {}",
-                    self.solver.specimen_cells
-                ),
-            ));
         }
         Ok(())
     }
