@@ -162,20 +162,17 @@ fn branch<'a>(s: &'a Value, root: &'a Value, value: &Value) -> &'a Value {
         let consts = b
             .get("properties")
             .and_then(Value::as_object)
-            .map_or(true, |p| {
+            .is_none_or(|p| {
                 p.iter().all(|(k, ps)| {
                     let ps = resolve(ps, root);
                     ps.get("const").is_none_or(|c| m.get(k) == Some(c))
                 })
             });
-        let required = b
-            .get("required")
-            .and_then(Value::as_array)
-            .map_or(true, |r| {
-                r.iter()
-                    .filter_map(Value::as_str)
-                    .all(|k| m.contains_key(k))
-            });
+        let required = b.get("required").and_then(Value::as_array).is_none_or(|r| {
+            r.iter()
+                .filter_map(Value::as_str)
+                .all(|k| m.contains_key(k))
+        });
         consts && required
     };
     bs.iter()
@@ -184,17 +181,20 @@ fn branch<'a>(s: &'a Value, root: &'a Value, value: &Value) -> &'a Value {
         .map_or(s, |b| branch(b, root, value))
 }
 
+/// A bound of a number: its value and whether it is exclusive.
+type Bound = Option<(f64, bool)>;
+
 /// One bounded number: its key (dotted, `[i]` for list items), path
 /// segments, bounds and whether it is an integer.
 struct Leaf {
     key: String,
     path: Vec<String>,
-    min: Option<(f64, bool)>,
-    max: Option<(f64, bool)>,
+    min: Bound,
+    max: Bound,
     integer: bool,
 }
 
-fn bounds(s: &Value) -> (Option<(f64, bool)>, Option<(f64, bool)>) {
+fn bounds(s: &Value) -> (Bound, Bound) {
     let n = |k: &str| s.get(k).and_then(Value::as_f64);
     (
         n("minimum")
