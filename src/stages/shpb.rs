@@ -26,15 +26,6 @@ impl TypedStage for Import {
     type Params = ImportParams;
     type Output = BarRecord;
     const OUTPUT: &'static str = "BarRecord";
-    fn validate(p: &ImportParams) -> Result<(), (String, String)> {
-        if p.file.trim().is_empty() {
-            return Err((
-                "file".into(),
-                "`file` must name the data file (relative to the pipeline file)".into(),
-            ));
-        }
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn files(p: &ImportParams) -> Vec<FileParam> {
         vec![FileParam {
             key: "file",
@@ -170,9 +161,6 @@ impl TypedStage for Process {
     type Params = signal::ProcessParams;
     type Output = signal::ProcessedTest;
     const OUTPUT: &'static str = "ProcessedTest";
-    fn validate(p: &signal::ProcessParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(
         p: &signal::ProcessParams,
         inputs: &Inputs,
@@ -368,9 +356,6 @@ impl TypedStage for Impact {
     type Params = sim::ImpactParams;
     type Output = ImpactReport;
     const OUTPUT: &'static str = "ImpactReport";
-    fn validate(p: &sim::ImpactParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &sim::ImpactParams, inputs: &Inputs, ctx: &Ctx) -> Result<ImpactReport, StageError> {
         let mut p = p.clone();
         if let Some(u) = inputs.optional::<frostrock_dem::UcsResult>("static_test")? {

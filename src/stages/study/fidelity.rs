@@ -81,11 +81,6 @@ impl TypedStage for Fidelity {
     type Params = FidelityParams;
     type Output = FidelityStudy;
     const OUTPUT: &'static str = "FidelityStudy";
-    fn validate(p: &FidelityParams) -> Result<(), (String, String)> {
-        p.energy
-            .validate()
-            .map_err(|e| (format!("energy.{}", e.field), e.message))
-    }
     fn run(p: &FidelityParams, inputs: &Inputs, _: &Ctx) -> Result<FidelityStudy, StageError> {
         let bar: Vec<(&str, Labelled<ProcessedTest>)> =
             BAR_SLOTS.iter().map(|s| (*s, slot(inputs, s))).collect();

@@ -125,9 +125,6 @@ impl TypedStage for Summary {
     type Params = SummaryParams;
     type Output = StudySummary;
     const OUTPUT: &'static str = "StudySummary";
-    fn validate(p: &SummaryParams) -> Result<(), (String, String)> {
-        p.validate().map_err(|e| (e.field, e.message))
-    }
     fn run(p: &SummaryParams, inputs: &Inputs, _: &Ctx) -> Result<StudySummary, StageError> {
         summarise(p, &read(inputs)).map_err(|e| StageError::BadInput(e.to_string()))
     }

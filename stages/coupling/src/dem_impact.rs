@@ -2,6 +2,7 @@
 //! specimen geometry taken from the DEM cylinder, the DEM coupled to the
 //! bars through their characteristic impedances ([`crate::DemInBar`]).
 
+use frostrock_params::Validate;
 use std::sync::{Arc, Mutex};
 
 use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
@@ -35,7 +36,7 @@ pub fn dem_impact(
 ) -> Result<(ImpactReport, PhaseTimes), CouplingError> {
     let bad = CouplingError::BadInput;
     material
-        .validate("dem_material")
+        .validate_at("dem_material")
         .map_err(|e| bad(format!("dem material: {e}")))?;
     let g = bar_geometry(spec)
         .ok_or_else(|| bad("dem_specimen: the specimen has no particles".into()))?;
@@ -58,7 +59,7 @@ pub fn dem_impact(
         relax_steps: d.relax_steps,
         kernel: kernel_choice(d.kernel),
     };
-    bp.validate("dem").map_err(|e| bad(e.to_string()))?;
+    bp.validate_at("dem").map_err(|e| bad(e.to_string()))?;
     let times = Arc::new(Mutex::new(PhaseTimes::default()));
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
         BarCoupledSpecimen::new(spec, material, c.z1, c.z2, c.dt_s, &bp)

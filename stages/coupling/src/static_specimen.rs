@@ -3,6 +3,7 @@
 //! input of `shpb.impact`).
 
 use frostrock_dem::UcsResult;
+use frostrock_params::Validate;
 use frostrock_shpb::sim::ImpactParams;
 
 use crate::CouplingError;

@@ -1,6 +1,6 @@
 //! Parameters of `study.summary`.
 
-use frostrock_energy::ParamError;
+use frostrock_params::{check_not_blank, key, ParamError, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -10,11 +10,11 @@ use crate::targets::StudyTargets;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SummaryParams {
-    /// Label key of the temperature axis (default `temperature_c`).
+    /// Label key of the temperature axis.
     pub temperature_key: String,
-    /// Label key of the water axis (default `water`).
+    /// Label key of the water axis.
     pub water_key: String,
-    /// Label key of the gas pressure axis (default `gas_pressure_mpa`).
+    /// Label key of the gas pressure axis.
     pub pressure_key: String,
     /// The lab's figures set beside ours (each default is the study's value).
     pub targets: StudyTargets,
@@ -31,21 +31,17 @@ impl Default for SummaryParams {
     }
 }
 
-impl SummaryParams {
-    /// Check the keys (not empty) and the targets.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        for (k, v) in [
-            ("temperature_key", &self.temperature_key),
-            ("water_key", &self.water_key),
-            ("pressure_key", &self.pressure_key),
-        ] {
-            if v.trim().is_empty() {
-                return Err(ParamError {
-                    field: k.into(),
-                    message: "must not be empty".into(),
-                });
-            }
-        }
-        self.targets.validate()
+impl Validate for SummaryParams {
+    /// The label keys are named; the targets' pairs are in order.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        check_not_blank(
+            at,
+            [
+                ("temperature_key", self.temperature_key.as_str()),
+                ("water_key", &self.water_key),
+                ("pressure_key", &self.pressure_key),
+            ],
+        )?;
+        self.targets.rules(&key(at, "targets"))
     }
 }

@@ -3,7 +3,7 @@
 //! to the study's value, so a pipeline run against another study's lab
 //! results names them in its own file.
 
-use frostrock_energy::ParamError;
+use frostrock_params::{key, ParamError, Validate};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +16,10 @@ pub struct UcsTarget {
     /// Water state (as in the labels, e.g. `saturated`, `dry`).
     pub water: String,
     /// Temperature, °C.
+    #[schemars(range(min = -100.0, max = 100.0))]
     pub temperature_c: f64,
     /// Uniaxial compressive strength, MPa.
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 1e4))]
     pub ucs_mpa: f64,
 }
 
@@ -26,8 +28,10 @@ pub struct UcsTarget {
 #[serde(deny_unknown_fields)]
 pub struct RateTarget {
     /// Gas pressure of the gun, MPa.
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 100.0))]
     pub gas_pressure_mpa: f64,
     /// Mean strain rate, 1/s.
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 1e6))]
     pub strain_rate_per_s: f64,
 }
 
@@ -35,43 +39,53 @@ pub struct RateTarget {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct StudyTargets {
-    /// Static strengths by water state and temperature (UCS > 0, at most
-    /// 10,000 MPa; −100 to 100 °C). Default: the study's static tests,
+    /// Static strengths by water state and temperature. Default: the study's static tests,
     /// saturated 40.0 MPa at 20 °C and 58.7 MPa at −20 °C, dry 52.3 MPa at
     /// 20 °C and 57.6 MPa at −20 °C.
     pub ucs: Vec<UcsTarget>,
-    /// Strain rate per gas pressure (both > 0). Default: the study's bar
+    /// Strain rate per gas pressure. Default: the study's bar
     /// tests, 200 1/s at 0.25 MPa, 400 1/s at 0.30 MPa, 600 1/s at 0.40 MPa.
     pub strain_rates: Vec<RateTarget>,
-    /// Calibration tolerance on the static strength and modulus, % (> 0, at
-    /// most 100). Default 5: the study's calibration, within 5 %.
+    /// Calibration tolerance on the static strength and modulus, %. Default
+    /// 5: the study's calibration, within 5 %.
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 100.0))]
     pub calibration_tolerance_percent: f64,
     /// Effective (liquid) porosity of the saturated rock, unfrozen and
-    /// frozen, % (> 0, at most 100), set beside the coldest saturated state.
-    /// Default [8.59, 6.15]: the study's effective porosity, 8.59 → 6.15 %.
+    /// frozen, %, set beside the coldest saturated state. Default
+    /// [8.59, 6.15]: the study's effective porosity, 8.59 → 6.15 %.
+    #[schemars(inner(range(min = 0.01, max = 100.0)))]
     pub liquid_porosity_percent: [f64; 2],
     /// Young's modulus from the 0.05–0.15 % strain window and the scatter
-    /// quoted with it, GPa (> 0, at most 1,000). Default [4.0, 0.2]: the
-    /// study's 4.0 GPa from that window (the scatter is shown, not compared).
+    /// quoted with it, GPa. Default [4.0, 0.2]: the study's 4.0 GPa from
+    /// that window (the scatter is shown, not compared).
+    #[schemars(inner(range(min = 1e-3, max = 1e3)))]
     pub youngs_modulus_gpa: [f64; 2],
-    /// Poisson's ratio and the scatter quoted with it (> 0, at most 0.5).
-    /// Default [0.20, 0.02]: the study's 0.20 (the scatter is shown only).
+    /// Poisson's ratio and the scatter quoted with it. Default [0.20, 0.02]:
+    /// the study's 0.20 (the scatter is shown only).
+    #[schemars(inner(range(min = 1e-3, max = 0.5)))]
     pub poisson_ratio: [f64; 2],
-    /// Angle of the main crack to the axis, ° (0–90). Default 45: the
-    /// study's static failure, one main shear crack near 45°.
+    /// Angle of the main crack to the axis, °. Default 45: the study's
+    /// static failure, one main shear crack near 45°.
+    #[schemars(range(min = 0.0, max = 90.0))]
     pub main_crack_angle_deg: f64,
-    /// Incident energy of the bar tests, [low, high], J (> 0; read with
-    /// 10 % slack). Default [100, 300]: the study's incident energies.
+    /// Incident energy of the bar tests, [low, high] with low ≤ high, J
+    /// (read with 10 % slack). Default [100, 300]: the study's incident
+    /// energies.
+    #[schemars(inner(range(min = 1e-3, max = 1e6)))]
     pub incident_energy_j: [f64; 2],
-    /// Threshold of the blasting rule of thumb, °C (−100 to 100). Default
-    /// −10: the study's rule (as `blast.advise`'s `threshold_c`).
+    /// Threshold of the blasting rule of thumb, °C. Default −10: the
+    /// study's rule (as `blast.advise`'s `threshold_c`).
+    #[schemars(range(min = -100.0, max = 100.0))]
     pub rule_threshold_c: f64,
-    /// Rule of thumb: charge cut below the threshold, [low, high], % (0–90).
-    /// Default [15, 20]: the study's rule (as `blast.advise`'s `rule_cut`).
+    /// Rule of thumb: charge cut below the threshold, [low, high] with
+    /// low ≤ high, %. Default [15, 20]: the study's rule (as
+    /// `blast.advise`'s `rule_cut`).
+    #[schemars(inner(range(min = 0.0, max = 90.0)))]
     pub rule_cut_percent: [f64; 2],
-    /// Rule of thumb: charge raise above the threshold, [low, high], %
-    /// (0–200). Default [8, 10]: the study's rule (as `blast.advise`'s
-    /// `rule_raise`).
+    /// Rule of thumb: charge raise above the threshold, [low, high] with
+    /// low ≤ high, %. Default [8, 10]: the study's rule (as
+    /// `blast.advise`'s `rule_raise`).
+    #[schemars(inner(range(min = 0.0, max = 200.0)))]
     pub rule_raise_percent: [f64; 2],
 }
 
@@ -113,94 +127,7 @@ impl Default for StudyTargets {
     }
 }
 
-fn check(field: &str, v: f64, lo: f64, hi: f64, open_low: bool) -> Result<(), ParamError> {
-    let above = if open_low { v > lo } else { v >= lo };
-    if v.is_finite() && above && v <= hi {
-        return Ok(());
-    }
-    let open = if open_low { "(" } else { "[" };
-    Err(ParamError {
-        field: format!("targets.{field}"),
-        message: format!("must be in {open}{lo}, {hi}], got {v}"),
-    })
-}
-
 impl StudyTargets {
-    /// Check every figure (dotted keys below `targets`).
-    pub fn validate(&self) -> Result<(), ParamError> {
-        for (i, u) in self.ucs.iter().enumerate() {
-            check(&format!("ucs[{i}].ucs_mpa"), u.ucs_mpa, 0.0, 1e4, true)?;
-            check(
-                &format!("ucs[{i}].temperature_c"),
-                u.temperature_c,
-                -100.0,
-                100.0,
-                false,
-            )?;
-        }
-        for (i, r) in self.strain_rates.iter().enumerate() {
-            check(
-                &format!("strain_rates[{i}].gas_pressure_mpa"),
-                r.gas_pressure_mpa,
-                0.0,
-                100.0,
-                true,
-            )?;
-            check(
-                &format!("strain_rates[{i}].strain_rate_per_s"),
-                r.strain_rate_per_s,
-                0.0,
-                1e6,
-                true,
-            )?;
-        }
-        let [porosity, modulus, nu] = [
-            self.liquid_porosity_percent,
-            self.youngs_modulus_gpa,
-            self.poisson_ratio,
-        ];
-        let open = [
-            (
-                "calibration_tolerance_percent",
-                self.calibration_tolerance_percent,
-                100.0,
-            ),
-            ("liquid_porosity_percent[0]", porosity[0], 100.0),
-            ("liquid_porosity_percent[1]", porosity[1], 100.0),
-            ("youngs_modulus_gpa[0]", modulus[0], 1e3),
-            ("youngs_modulus_gpa[1]", modulus[1], 1e3),
-            ("poisson_ratio[0]", nu[0], 0.5),
-            ("poisson_ratio[1]", nu[1], 0.5),
-            ("incident_energy_j[0]", self.incident_energy_j[0], 1e6),
-        ];
-        for (field, v, hi) in open {
-            check(field, v, 0.0, hi, true)?;
-        }
-        let [lo, hi] = self.incident_energy_j;
-        check("incident_energy_j[1]", hi, lo, 1e6, false)?;
-        check(
-            "main_crack_angle_deg",
-            self.main_crack_angle_deg,
-            0.0,
-            90.0,
-            false,
-        )?;
-        check(
-            "rule_threshold_c",
-            self.rule_threshold_c,
-            -100.0,
-            100.0,
-            false,
-        )?;
-        for (name, r, top) in [
-            ("rule_cut_percent", self.rule_cut_percent, 90.0),
-            ("rule_raise_percent", self.rule_raise_percent, 200.0),
-        ] {
-            check(&format!("{name}[0]"), r[0], 0.0, top, false)?;
-            check(&format!("{name}[1]"), r[1], r[0], top, false)?;
-        }
-        Ok(())
-    }
     /// The lab's static strength of a state, MPa.
     pub fn ucs_mpa(&self, water: &str, temperature_c: f64) -> Option<f64> {
         self.ucs
@@ -219,6 +146,25 @@ impl StudyTargets {
     }
 }
 
+impl Validate for StudyTargets {
+    /// The rule no schema range says: every [low, high] pair in order.
+    fn rules(&self, at: &str) -> Result<(), ParamError> {
+        for (name, r) in [
+            ("incident_energy_j", self.incident_energy_j),
+            ("rule_cut_percent", self.rule_cut_percent),
+            ("rule_raise_percent", self.rule_raise_percent),
+        ] {
+            if r[1] < r[0] {
+                return Err(ParamError::new(
+                    key(at, &format!("{name}[1]")),
+                    format!("must be at least {name}[0] = {}, got {}", r[0], r[1]),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -226,7 +172,7 @@ mod tests {
     #[test]
     fn the_defaults_are_the_study_and_pass_their_checks() {
         let t = StudyTargets::default();
-        t.validate().unwrap();
+        t.validate_at("targets").unwrap();
         assert_eq!(t.ucs_mpa("saturated", -20.0), Some(58.7));
         assert_eq!(t.ucs_mpa("dry", -10.0), None);
         assert_eq!(
@@ -244,13 +190,16 @@ mod tests {
     fn a_figure_out_of_range_is_named() {
         let mut t = StudyTargets::default();
         t.ucs[1].ucs_mpa = 0.0;
-        assert_eq!(t.validate().unwrap_err().field, "targets.ucs[1].ucs_mpa");
+        assert_eq!(
+            t.validate_at("targets").unwrap_err().field,
+            "targets.ucs[1].ucs_mpa"
+        );
         let t = StudyTargets {
             rule_cut_percent: [20.0, 15.0],
             ..StudyTargets::default()
         };
         assert_eq!(
-            t.validate().unwrap_err().field,
+            t.validate_at("targets").unwrap_err().field,
             "targets.rule_cut_percent[1]"
         );
     }

@@ -24,6 +24,7 @@ use super::report::{GunReport, ImpactReport, ResolutionReport};
 use super::shaper::Shaper;
 use super::specimen::{Coupling, ElasticSpecimen, LumpedSpecimen, Specimen, WaveSpecimen};
 use crate::signal::pochhammer::PhaseVelocityTable;
+use frostrock_params::Validate;
 
 /// Largest number of time steps accepted.
 const MAX_STEPS: usize = 20_000_000;

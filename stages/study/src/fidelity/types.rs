@@ -21,6 +21,8 @@ pub struct FidelityParams {
     pub energy: BalanceParams,
 }
 
+impl frostrock_params::Validate for FidelityParams {}
+
 /// One compared quantity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Quantity {
