@@ -8,10 +8,10 @@ use std::time::Instant;
 use clap::Subcommand;
 use serde_json::json;
 
+use crate::adapters::Registry;
 use crate::error::AppError;
 use crate::log::{CacheStatus, NodeRecord, RunLogWriter, RunMeta, Series};
 use crate::run::{self, RunOptions};
-use crate::stages::Registry;
 
 /// Benchmarks.
 #[derive(Debug, Subcommand)]
@@ -206,7 +206,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                 let text = match bytes {
                     Some(b) => b,
                     None => frostrock_dem::packing_text(
-                        &frostrock_dem::stages::pack::pack(
+                        &frostrock_dem::procedures::pack::pack(
                             &frostrock_dem::bench::bench_pack_params(particles),
                             seed,
                             &mut (),

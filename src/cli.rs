@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 use serde_json::json;
 
+use crate::adapters::Registry;
 use crate::error::AppError;
 use crate::exec::Status;
 use crate::run::{self, RunOptions};
-use crate::stages::Registry;
 
 /// frostrock: frozen water-bearing rock from pore to Hopkinson bar.
 #[derive(Debug, Parser)]

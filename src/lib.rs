@@ -2,9 +2,10 @@
 //! a sealed plan ([`pipeline`]), run against a content-addressed [`cache`]
 //! ([`exec`]), recorded into an MCAP [`log`], and summarised in a
 //! [`report`]. Stage kinds plug in through [`stage::Stage`]; their adapters
-//! live in [`stages`].
+//! live in [`adapters`].
 #![warn(missing_docs)]
 
+pub mod adapters;
 pub mod artifact;
 pub mod bench;
 pub mod cache;
@@ -26,5 +27,4 @@ pub mod run;
 pub mod slurm;
 pub mod stage;
 pub mod stage_error;
-pub mod stages;
 pub mod stages_doc;

@@ -5,6 +5,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use crate::adapters::Registry;
 use crate::cache::Cache;
 use crate::error::AppError;
 use crate::exec::{self, ExecOptions};
@@ -12,7 +13,6 @@ use crate::log;
 use crate::observe::LogObserver;
 use crate::pipeline::{FileSource, Source};
 use crate::run::plan_from_source;
-use crate::stages::Registry;
 
 /// Files served from a log's attachments.
 struct LogFiles<'a>(&'a Path);

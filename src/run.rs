@@ -4,6 +4,7 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+use crate::adapters::Registry;
 use crate::cache::Cache;
 use crate::clock;
 use crate::error::AppError;
@@ -12,7 +13,6 @@ use crate::log::{RunLogWriter, RunMeta};
 use crate::observe::LogObserver;
 use crate::pipeline::{self, DiskFiles, FileSource, Plan, Source};
 use crate::stage::StageError;
-use crate::stages::Registry;
 
 /// Options of `frostrock run`.
 #[derive(Debug, Clone, Default)]

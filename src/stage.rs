@@ -3,7 +3,7 @@
 //! into it.
 //!
 //! A stage crate knows nothing of this: [`TypedStage`] is implemented in
-//! `src/stages/*.rs`, one small adapter per kind, and [`Adapter`] lifts it
+//! `src/adapters/*.rs`, one small adapter per kind, and [`Adapter`] lifts it
 //! to the object-safe [`Stage`] the registry holds.
 
 use std::marker::PhantomData;

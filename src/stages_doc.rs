@@ -4,7 +4,7 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::stages::Registry;
+use crate::adapters::Registry;
 
 /// One param of a stage, flattened from its schema (nested tables dotted).
 #[derive(Debug, Clone, serde::Serialize)]

@@ -7,8 +7,8 @@
 
 use std::sync::Arc;
 
+use frostrock::adapters::Registry;
 use frostrock::stage::Stage;
-use frostrock::stages::Registry;
 use serde_json::{json, Value};
 
 /// Keys whose own bound is refused because a rule ties them to another

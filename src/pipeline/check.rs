@@ -13,8 +13,8 @@ use super::graph;
 use super::model::{NodeDecl, PipelineDecl};
 use super::subst;
 use super::tree::{Span, Val};
+use crate::adapters::Registry;
 use crate::stage::{Checked, LoadedFile, Stage};
-use crate::stages::Registry;
 
 /// Where a node's files come from: the disk beside the pipeline, or a run
 /// log's attachments (replay).

@@ -3,9 +3,9 @@
 use std::sync::Arc;
 
 use super::*;
+use crate::adapters::testkit;
 use crate::cache::Cache;
 use crate::exec::{execute, ExecOptions, Status};
-use crate::stages::testkit;
 
 struct NoFiles;
 impl FileSource for NoFiles {

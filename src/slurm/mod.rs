@@ -22,12 +22,12 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
+use crate::adapters::Registry;
 use crate::cache::Cache;
 use crate::error::AppError;
 use crate::exec;
 use crate::pipeline::Plan;
 use crate::run::{RunOptions, RunSummary};
-use crate::stages::Registry;
 
 pub mod index;
 pub mod manifest;
@@ -150,7 +150,7 @@ mod tests {
             .output
             .as_ref()
             .unwrap()
-            .decode::<crate::stages::testkit::Sum>()
+            .decode::<crate::adapters::testkit::Sum>()
             .unwrap();
         assert_eq!(total.total, 12.0);
         let _ = std::fs::remove_dir_all(&dir);

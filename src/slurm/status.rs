@@ -15,10 +15,10 @@ use serde::Serialize;
 use super::index;
 use super::manifest::Manifest;
 use super::queue::{self, JobState, States};
+use crate::adapters::Registry;
 use crate::cache::Cache;
 use crate::error::AppError;
 use crate::run::load_plan;
-use crate::stages::Registry;
 
 /// One unit's state.
 #[derive(Debug, Clone, Serialize)]

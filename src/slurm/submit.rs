@@ -13,11 +13,11 @@ use super::manifest::{ArrayChunk, Jobs, Manifest, UnitEntry, FORMAT};
 use super::scontrol::{self, parsable_job_id, run_tool, Limits};
 use super::scripts::{array_script, final_script, SlurmOptions};
 use super::units::{plan_hash, split};
+use crate::adapters::Registry;
 use crate::cache::{write_atomic, Cache};
 use crate::clock;
 use crate::error::AppError;
 use crate::run::{cache_dir, load_plan};
-use crate::stages::Registry;
 
 /// Options of `frostrock submit`.
 #[derive(Debug, Clone, Default)]

@@ -2,8 +2,8 @@
 
 use std::sync::Arc;
 
+use crate::adapters::testkit;
 use crate::pipeline::{check, parse, FileSource, Plan, Source};
-use crate::stages::testkit;
 
 struct NoFiles;
 impl FileSource for NoFiles {

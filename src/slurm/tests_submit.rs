@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use super::manifest::Manifest;
 use super::scripts::SlurmOptions;
 use super::submit::{submit, SubmitOptions};
+use crate::adapters::testkit;
 use crate::run::load_plan;
-use crate::stages::testkit;
 
 const SWEEP: &str = "name = \"toy\"\n[matrix]\na = [1, 2, 3]\nb = [10, 20]\n[node.src]\nstage = \"test.const\"\nvalue = \"$a\"\n[node.scaled]\nstage = \"test.scale\"\ninputs = { x = \"src\" }\nfactor = \"$b\"\n[node.total]\nstage = \"test.sum\"\ninputs = { xs = { from = \"scaled\", over = [\"a\", \"b\"] } }\n";
 

@@ -4,8 +4,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use frostrock_dem::bench::bench_pack_params;
+use frostrock_dem::procedures::ucs::loaded_solver;
 use frostrock_dem::solver::KernelChoice;
-use frostrock_dem::stages::ucs::loaded_solver;
 use frostrock_dem::{pack, Vec3};
 
 fn step(c: &mut Criterion) {

@@ -20,9 +20,9 @@
 
 use frostrock_dem::analysis::least_scatter_plane;
 use frostrock_dem::crack_plane::{find_main_crack, quality_at_angle, CrackPlaneParams};
+use frostrock_dem::procedures::calibrate::scaled_material;
+use frostrock_dem::procedures::ucs::UcsResult;
 use frostrock_dem::solver::bonds::BondStatus;
-use frostrock_dem::stages::calibrate::scaled_material;
-use frostrock_dem::stages::ucs::UcsResult;
 use frostrock_dem::{
     calibrate_next, freeze, pack, CalibrateParams, FreezeParams, GrowthLaw, MaterialParams, Next,
     PackParams, PathPoint, Trial, UcsParams,
@@ -153,7 +153,7 @@ fn calibrate_state(
                 .map(|&t| PathPoint {
                     temperature_c: t,
                     ice_fraction: 0.0,
-                    ice_volume_expansion: frostrock_dem::stages::freeze::ICE_VOLUME_EXPANSION,
+                    ice_volume_expansion: frostrock_dem::procedures::freeze::ICE_VOLUME_EXPANSION,
                     sustained_pressure_pa: None,
                 })
                 .collect();

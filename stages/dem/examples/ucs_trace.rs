@@ -5,10 +5,10 @@
 //!
 //! `cargo run --release -p frostrock-dem --example ucs_trace -- <Specimen or FrozenSpecimen JSON> [strain_rate_per_s] [steps] [every] [mass_scaling_gain]`
 
+use frostrock_dem::procedures::ucs::loaded_solver;
 use frostrock_dem::solver::walls::WallShape;
 use frostrock_dem::solver::KernelChoice;
 use frostrock_dem::specimen_json::specimen_from_json;
-use frostrock_dem::stages::ucs::loaded_solver;
 use frostrock_dem::Vec3;
 use std::time::Instant;
 

@@ -7,11 +7,11 @@
 use crate::error::DemError;
 use crate::material::MaterialParams;
 use crate::particles::{ParticleSet, Phase};
+use crate::procedures::pack::{pack, PackParams};
+use crate::procedures::ucs::loaded_solver;
 use crate::solver::bonds::BondRecord;
 use crate::solver::{Kernel, KernelChoice, PhaseTimes};
 use crate::specimen::{Cylinder, PackReport, Specimen};
-use crate::stages::pack::{pack, PackParams};
-use crate::stages::ucs::loaded_solver;
 use crate::vec3::Vec3;
 use frostrock_params::Validate;
 use schemars::JsonSchema;
@@ -250,7 +250,7 @@ pub fn packing_text(spec: &Specimen) -> String {
 pub fn bench_pack_params(particles: u64) -> PackParams {
     let base = PackParams::default();
     let (nr, nw, _) =
-        crate::stages::pack::plan_counts(&base, &mut Vec::new()).unwrap_or((10_000, 0, 1.0));
+        crate::procedures::pack::plan_counts(&base, &mut Vec::new()).unwrap_or((10_000, 0, 1.0));
     let f = (particles as f64 / (nr + nw) as f64).cbrt();
     // NOTE: the timing does not depend on a perfect packing; fewer expansion
     // steps keep the set-up of the 65,000 particle case to minutes.

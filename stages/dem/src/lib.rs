@@ -28,27 +28,27 @@ pub use material::{MaterialParams, PairParams, PhaseParams};
 pub use particles::{PairKind, ParticleId, ParticleSet, Phase};
 pub use vec3::Vec3;
 pub mod observer;
+pub mod procedures;
 pub mod specimen;
 pub mod specimen_json;
-pub mod stages;
 
 pub use bench::{bench, packing_text, parse_packing, BenchParams, BenchReport};
 pub use ice::{
     BondState, IceMechanics, IceParams, Mechanisms, RateLaw, WaterWeakening, WeakeningLaw,
 };
 pub use observer::{DemObserver, Snapshot};
-pub use specimen::{Cylinder, PackReport, Specimen};
-pub use stages::calibrate::{
+pub use procedures::calibrate::{
     calibrate, calibrate_next, CalibrateParams, CalibrationResult, MissingTarget, ModulusMeasure,
     Next, StateTarget, Trial, Vary,
 };
-pub use stages::drain::{drain, DrainParams};
-pub use stages::freeze::{
+pub use procedures::drain::{drain, DrainParams};
+pub use procedures::freeze::{
     freeze, FreezeParams, FreezeStepReport, FrozenSpecimen, GrowthLaw, PathPoint, ThermalMode,
     TransientReport,
 };
-pub use stages::pack::{pack, PackParams, RadiusPolicy};
-pub use stages::ucs::{ucs, UcsCurve, UcsParams, UcsResult};
+pub use procedures::pack::{pack, PackParams, RadiusPolicy};
+pub use procedures::ucs::{ucs, UcsCurve, UcsParams, UcsResult};
+pub use specimen::{Cylinder, PackReport, Specimen};
 pub mod fractal;
 pub mod fragments;
 pub mod impact;

@@ -1,8 +1,8 @@
 //! A specimen read from a pipeline's cached artifact: a packed `Specimen`
 //! or a `FrozenSpecimen` (its specimen at the end of the path).
 
+use crate::procedures::freeze::FrozenSpecimen;
 use crate::specimen::Specimen;
-use crate::stages::freeze::FrozenSpecimen;
 
 /// Read a specimen from the JSON of a `Specimen` artifact or of a
 /// `FrozenSpecimen` (its specimen at the end of the path), as a

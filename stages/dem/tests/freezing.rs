@@ -5,7 +5,7 @@
 //! closes, and the rate law raises the dynamic strength with the rate.
 
 use frostrock_dem::impact::{BarCoupledSpecimen, BarCouplingParams};
-use frostrock_dem::stages::freeze::ICE_VOLUME_EXPANSION;
+use frostrock_dem::procedures::freeze::ICE_VOLUME_EXPANSION;
 use frostrock_dem::*;
 
 fn saturated(scale: f64, seed: u64) -> Specimen {

@@ -84,7 +84,7 @@ fn the_studys_count_with_the_studys_radii_is_rejected_with_both_choices() {
         water_count: Some(8_210),
         ..Default::default()
     };
-    match frostrock_dem::stages::pack::plan_counts(&p, &mut Vec::new()) {
+    match frostrock_dem::procedures::pack::plan_counts(&p, &mut Vec::new()) {
         Err(DemError::Impossible { message, .. }) => {
             assert!(message.contains("scale all radii by"), "{message}");
             assert!(message.contains("particles"), "{message}");
@@ -96,7 +96,7 @@ fn the_studys_count_with_the_studys_radii_is_rejected_with_both_choices() {
         ..p
     };
     let mut notes = Vec::new();
-    let (nr, nw, s) = frostrock_dem::stages::pack::plan_counts(&p, &mut notes).unwrap();
+    let (nr, nw, s) = frostrock_dem::procedures::pack::plan_counts(&p, &mut notes).unwrap();
     assert_eq!((nr, nw), (56_428, 8_210));
     // The brief: radii scale down about 1.8× (1/s between 1.6 and 2.0 at φ 0.5–0.64).
     assert!(1.0 / s > 1.6 && 1.0 / s < 2.0, "scale 1/{}", 1.0 / s);
@@ -107,10 +107,10 @@ fn the_studys_count_with_the_studys_radii_is_rejected_with_both_choices() {
 fn derived_counts_follow_the_porosity_rule() {
     let p = PackParams::default();
     let mut notes = Vec::new();
-    let (nr, nw, _) = frostrock_dem::stages::pack::plan_counts(&p, &mut notes).unwrap();
+    let (nr, nw, _) = frostrock_dem::procedures::pack::plan_counts(&p, &mut notes).unwrap();
     // n = N_w·V_w / (N_r·V_r + N_w·V_w).
-    let vr = frostrock_dem::stages::pack::mean_sphere_volume(1.0e-3, 1.2e-3);
-    let vw = frostrock_dem::stages::pack::mean_sphere_volume(0.8e-3, 0.95e-3);
+    let vr = frostrock_dem::procedures::pack::mean_sphere_volume(1.0e-3, 1.2e-3);
+    let vw = frostrock_dem::procedures::pack::mean_sphere_volume(0.8e-3, 0.95e-3);
     let n = nw as f64 * vw / (nr as f64 * vr + nw as f64 * vw);
     assert!((n - 0.0859).abs() < 1e-3, "n = {n}");
     assert!(nr + nw > 9_000 && nr + nw < 11_500, "{nr} + {nw}");

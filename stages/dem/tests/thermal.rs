@@ -3,9 +3,9 @@
 
 mod common;
 use common::*;
+use frostrock_dem::procedures::freeze::ICE_VOLUME_EXPANSION;
 use frostrock_dem::solver::bonds::{BondRecord, BondStatus};
 use frostrock_dem::solver::thermal::{IceCurve, ThermalNetwork};
-use frostrock_dem::stages::freeze::ICE_VOLUME_EXPANSION;
 use frostrock_dem::{
     freeze, pack, FreezeParams, GrowthLaw, MaterialParams, PackParams, PathPoint, Phase, Specimen,
     ThermalMode, Vec3,
@@ -210,7 +210,7 @@ fn physical_growth_adds_the_ice_volume_and_the_study_law_does_not() {
         frostrock_dem::solver::SolverConfig::for_particles(&sp.particles),
     )
     .unwrap();
-    let surface = frostrock_dem::stages::frost::at_free_surface(&probe, sp.cylinder.radius_m);
+    let surface = frostrock_dem::procedures::frost::at_free_surface(&probe, sp.cylinder.radius_m);
     let vol = |i: usize| sp.particles.radius_m[i].powi(3);
     let water: Vec<usize> = (0..sp.particles.len())
         .filter(|&i| sp.particles.phase[i] == Phase::Water)

@@ -1,6 +1,6 @@
 //! `dem.ucs` and `dem.calibrate` on a small specimen (radii ×3, ~400 particles).
 
-use frostrock_dem::stages::calibrate::{calibrate_next, Next, Trial};
+use frostrock_dem::procedures::calibrate::{calibrate_next, Next, Trial};
 use frostrock_dem::{calibrate, pack, ucs, CalibrateParams, MaterialParams, PackParams, UcsParams};
 
 /// Counts what the stage reports.

@@ -14,14 +14,16 @@ use crate::error::DemError;
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::particles::{sphere_volume, PairKind, ParticleSet, Phase};
+pub use crate::procedures::bonding::install_bonds;
+use crate::procedures::bonding::report;
+pub use crate::procedures::pack_params::*;
+use crate::procedures::servo::servo;
+pub use crate::procedures::servo::{
+    EXPANSION_SOLID_FRACTION, SERVO_MAX_ROUNDS, SERVO_WINDOW_TRANSITS,
+};
 use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{Solver, SolverConfig};
 use crate::specimen::{Cylinder, Specimen};
-pub use crate::stages::bonding::install_bonds;
-use crate::stages::bonding::report;
-pub use crate::stages::pack_params::*;
-use crate::stages::servo::servo;
-pub use crate::stages::servo::{EXPANSION_SOLID_FRACTION, SERVO_MAX_ROUNDS, SERVO_WINDOW_TRANSITS};
 use crate::vec3::Vec3;
 use frostrock_params::Validate;
 use rand::{Rng, SeedableRng};

@@ -4,10 +4,10 @@
 //! on the water pairs.
 
 use crate::particles::{sphere_volume, PairKind, Phase};
+use crate::procedures::bonding::close_pairs;
 use crate::solver::bonds::BondRecord;
 use crate::solver::measure::particle_stress_pa;
 use crate::solver::Solver;
-use crate::stages::bonding::close_pairs;
 
 /// Volume strain of the water that must push on the skeleton at ice
 /// fraction `f`: the pore water S·(1 + g·f) beyond the pore space, per unit

@@ -12,9 +12,9 @@
 
 use crate::error::{DemError, ParamError};
 use crate::particles::{ParticleSet, Phase};
+use crate::procedures::bonding::report;
 use crate::solver::bonds::BondRecord;
 use crate::specimen::Specimen;
-use crate::stages::bonding::report;
 use frostrock_params::Validate;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};

@@ -3,7 +3,7 @@
 //!
 //! The method, in two parts (Potyondy & Cundall 2004, §3.1, radius expansion
 //! and an isotropic-stress servo on all radii):
-//! 1. Expansion past jamming (in [`crate::stages::pack::pack`]): the radii
+//! 1. Expansion past jamming (in [`crate::procedures::pack::pack`]): the radii
 //!    grow, frictionless, to solid fraction [`EXPANSION_SOLID_FRACTION`],
 //!    beyond the jamming point of a frictionless packing in a cylinder, so
 //!    the assembly ends firmly jammed and well above the target stress;
@@ -28,10 +28,10 @@
 
 use crate::error::DemError;
 use crate::particles::PairKind;
+use crate::procedures::pack_params::PackParams;
 use crate::solver::measure::{affine_mean_stress_pa, affine_strain_for, settle_mean_stress};
 use crate::solver::Solver;
 use crate::specimen::Cylinder;
-use crate::stages::pack_params::PackParams;
 
 /// Solid fraction the radius expansion grows the particles to, past the
 /// jamming point of a frictionless packing in a cylinder (about 0.60–0.61

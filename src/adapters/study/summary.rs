@@ -13,10 +13,10 @@ use frostrock_shpb::signal::ProcessedTest;
 use frostrock_study::{summarise, BarTest, Labelled, StudySummary, SummaryInputs, SummaryParams};
 
 use super::summary_report::section;
+use crate::adapters::blast::energy_to_peak;
 use crate::report::Section;
 use crate::report_ctx::ReportCtx;
 use crate::stage::{Ctx, InputSpec, Inputs, StageError, TypedStage};
-use crate::stages::blast::energy_to_peak;
 
 /// `study.summary`.
 pub struct Summary;

@@ -32,15 +32,15 @@ use crate::ice::{BondState, IceMechanics, Mechanisms};
 use crate::material::MaterialParams;
 use crate::observer::DemObserver;
 use crate::particles::{Phase, ZERO_C_K};
+use crate::procedures::frost;
+pub use crate::procedures::transient::TransientReport;
+use crate::procedures::transient::{transient, Programme};
 use crate::solver::bonds::BondStatus;
 use crate::solver::measure::relax;
 use crate::solver::thermal::grow;
 use crate::solver::walls::{Wall, WallShape};
 use crate::solver::{KernelChoice, Solver, SolverConfig};
 use crate::specimen::Specimen;
-use crate::stages::frost;
-pub use crate::stages::transient::TransientReport;
-use crate::stages::transient::{transient, Programme};
 use crate::vec3::Vec3;
 use frostrock_params::{key, Validate};
 use schemars::JsonSchema;
@@ -190,7 +190,7 @@ impl Default for FreezeParams {
             cooling_rate_c_per_min: DEFAULT_COOLING_RATE_C_PER_MIN,
             hold_h: DEFAULT_HOLD_H,
             uniform_threshold_c: DEFAULT_UNIFORM_THRESHOLD_C,
-            ice_bond_gap_fraction: crate::stages::pack::DEFAULT_BOND_GAP_FRACTION,
+            ice_bond_gap_fraction: crate::procedures::pack::DEFAULT_BOND_GAP_FRACTION,
             mechanisms: None,
             growth_substeps: DEFAULT_GROWTH_SUBSTEPS,
             growth_substep_steps: DEFAULT_GROWTH_SUBSTEP_STEPS,
