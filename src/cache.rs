@@ -11,8 +11,12 @@
 //! or of the artifact: a hit reports the original compute time).
 //! Both are written to a temp file and renamed into place, the artifact
 //! first and the metadata last, so a reader that finds the metadata finds
-//! a whole artifact; a mismatch of length or hash is reported as corrupt
-//! and the node recomputes.
+//! a whole artifact. An entry is served only if its metadata's key equals
+//! its file name, its type is the node's output type, and the artifact's
+//! length and hash match the metadata; otherwise (and when a directory or
+//! other non-file stands in its place) it is reported as corrupt, moved
+//! into `damaged/` and recomputed. Temp files of killed writers are swept
+//! at the start of each run ([`Cache::sweep_temp_files`]).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -182,16 +186,7 @@ impl Cache {
     }
     fn lookup(&self, key: &str, type_name: &'static str) -> Result<(Artifact, EntryMeta), Lookup> {
         let (data, meta_path) = self.paths(key);
-        let meta_bytes = match std::fs::read(&meta_path) {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(Lookup::Miss),
-            Err(e) => {
-                return Err(Lookup::Corrupt(format!(
-                    "cannot read {}: {e}",
-                    meta_path.display()
-                )))
-            }
-        };
+        let meta_bytes = read_entry_file(&meta_path)?.ok_or(Lookup::Miss)?;
         let meta: EntryMeta = match serde_json::from_slice(&meta_bytes) {
             Ok(m) => m,
             Err(e) => {
@@ -201,15 +196,23 @@ impl Cache {
                 )))
             }
         };
-        let bytes = match std::fs::read(&data) {
-            Ok(b) => b,
-            Err(e) => {
-                return Err(Lookup::Corrupt(format!(
-                    "cannot read {}: {e}",
-                    data.display()
-                )))
-            }
-        };
+        if meta.key != key {
+            return Err(Lookup::Corrupt(format!(
+                "{} names the entry {} (another entry's files were copied here)",
+                meta_path.display(),
+                meta.key
+            )));
+        }
+        if meta.type_name != type_name {
+            return Err(Lookup::Corrupt(format!(
+                "{} holds a {}, the node makes a {type_name}",
+                meta_path.display(),
+                meta.type_name
+            )));
+        }
+        let bytes = read_entry_file(&data)?.ok_or_else(|| {
+            Lookup::Corrupt(format!("{} is missing beside its metadata", data.display()))
+        })?;
         if bytes.len() as u64 != meta.bytes {
             return Err(Lookup::Corrupt(format!(
                 "{} holds {} bytes, its metadata says {}",
@@ -219,13 +222,102 @@ impl Cache {
             )));
         }
         let a = Artifact::from_bytes(type_name, bytes.into());
-        if a.hash != meta.hash || meta.type_name != type_name {
+        if a.hash != meta.hash {
             return Err(Lookup::Corrupt(format!(
                 "{} does not match its recorded hash",
                 data.display()
             )));
         }
         Ok((a, meta))
+    }
+    /// Moves an entry's files (whatever they are: a directory or a FIFO in
+    /// place of one too) into `<cache>/damaged/`, so that the entry can be
+    /// written again and the bad files stay for a look; the new paths.
+    pub fn set_aside(&self, key: &str) -> std::io::Result<Vec<PathBuf>> {
+        let (data, meta) = self.paths(key);
+        let damaged = self.dir.join(DAMAGED_DIR);
+        std::fs::create_dir_all(&damaged)?;
+        let stamp = format!(
+            "{}.{}.{}",
+            crate::clock::now_unix_ms(),
+            std::process::id(),
+            unique()
+        );
+        let mut moved = Vec::new();
+        // Metadata first, so no reader pairs it with a missing artifact.
+        for path in [meta, data] {
+            if std::fs::symlink_metadata(&path).is_err() {
+                continue;
+            }
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("entry");
+            let to = damaged.join(format!("{name}.{stamp}"));
+            std::fs::rename(&path, &to)?;
+            moved.push(to);
+        }
+        Ok(moved)
+    }
+    /// Removes the temporary files of writers that died mid-write (`kill
+    /// -9`): those older than the lock of every writer still running.
+    ///
+    /// A writer takes its entry's lock, stamps the lock file with the
+    /// file system's time, then writes its temp files; so a temp file older
+    /// than every held lock, and than this sweep's own stamp (taken first,
+    /// so a writer that starts during the sweep is younger), belongs to no
+    /// running writer. Times are all the file system's (on NFS the
+    /// server's), never compared with this host's clock. Returns how many
+    /// were removed.
+    pub fn sweep_temp_files(&self) -> std::io::Result<usize> {
+        let Ok(subs) = std::fs::read_dir(&self.dir) else {
+            return Ok(0);
+        };
+        let mut temps = Vec::new();
+        let mut locks = Vec::new();
+        for sub in subs.flatten() {
+            if !sub.file_type().is_ok_and(|t| t.is_dir()) || sub.file_name() == DAMAGED_DIR {
+                continue;
+            }
+            let Ok(files) = std::fs::read_dir(sub.path()) else {
+                continue;
+            };
+            for f in files.flatten() {
+                let name = f.file_name();
+                let name = name.to_string_lossy();
+                if name.starts_with('.') && name.contains(".tmp.") {
+                    temps.push(f.path());
+                } else if name.ends_with(".lock") {
+                    locks.push(f.path());
+                }
+            }
+        }
+        if temps.is_empty() {
+            return Ok(0);
+        }
+        let stamp = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(self.dir.join(SWEEP_STAMP))?;
+        let mut cutoff = stamp_now(&stamp)?;
+        for lock in locks {
+            let Ok(file) = std::fs::File::open(&lock) else {
+                continue;
+            };
+            if let Err(std::fs::TryLockError::WouldBlock) = file.try_lock() {
+                if let Ok(t) = file.metadata().and_then(|m| m.modified()) {
+                    cutoff = cutoff.min(t);
+                }
+            }
+        }
+        let mut removed = 0;
+        for tmp in temps {
+            let old = std::fs::metadata(&tmp)
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t < cutoff);
+            if old && std::fs::remove_file(&tmp).is_ok() {
+                removed += 1;
+            }
+        }
+        Ok(removed)
     }
     /// Store an artifact under a key (artifact first, metadata last, each atomically).
     pub fn put(&self, key: &str, a: &Artifact, stage: &str, version: &str) -> std::io::Result<()> {
@@ -270,6 +362,9 @@ impl Cache {
             .write(true)
             .open(dir.join(format!("{key}.lock")))?;
         file.lock()?;
+        // The lock's time says since when this writer runs (see
+        // `sweep_temp_files`).
+        stamp_now(&file)?;
         Ok(EntryLock { _file: file })
     }
 }
@@ -286,6 +381,47 @@ impl Cache {
 #[derive(Debug)]
 pub struct EntryLock {
     _file: std::fs::File,
+}
+
+/// Folder of the cache where entries that failed verification are moved.
+pub const DAMAGED_DIR: &str = "damaged";
+/// File whose time a temp-file sweep sets to the file system's now.
+const SWEEP_STAMP: &str = ".sweep-stamp";
+
+/// Sets a file's times to the file system's now (`futimens` with
+/// `UTIME_NOW`; on NFS the server's clock) and returns its new mtime.
+fn stamp_now(file: &std::fs::File) -> std::io::Result<std::time::SystemTime> {
+    use std::os::fd::AsRawFd;
+    // SAFETY: a valid open descriptor; a null `times` means "now" for both.
+    if unsafe { libc::futimens(file.as_raw_fd(), std::ptr::null()) } != 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    file.metadata()?.modified()
+}
+
+/// The bytes of one file of an entry: `Ok(None)` when there is none,
+/// `Err(Corrupt)` when it cannot be read or is not a regular file (a
+/// directory, FIFO or device in its place is never opened, so never hangs).
+fn read_entry_file(path: &Path) -> Result<Option<Vec<u8>>, Lookup> {
+    match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => {
+            return Err(Lookup::Corrupt(format!(
+                "cannot read {}: {e}",
+                path.display()
+            )))
+        }
+        Ok(m) if !m.is_file() => {
+            return Err(Lookup::Corrupt(format!(
+                "{} is not a regular file",
+                path.display()
+            )))
+        }
+        Ok(_) => {}
+    }
+    std::fs::read(path)
+        .map(Some)
+        .map_err(|e| Lookup::Corrupt(format!("cannot read {}: {e}", path.display())))
 }
 
 /// Write a file by temp file and rename, so readers see the old or the new
@@ -400,6 +536,71 @@ mod tests {
             .put_timed("cc33", &a, "k", "1", Some(f64::NAN))
             .unwrap();
         assert_eq!(cache.meta("cc33").unwrap().compute_s, None);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_swapped_or_retyped_entry_or_a_fifo_in_its_place_is_not_served() {
+        let dir = std::env::temp_dir().join(format!("frostrock-cache-swap-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let cache = Cache::new(&dir);
+        let a = Artifact::from_value("T", vec![1.0f64]).unwrap();
+        let b = Artifact::from_value("T", vec![2.0f64]).unwrap();
+        cache.put("aa01", &a, "k", "1").unwrap();
+        cache.put("aa02", &b, "k", "1").unwrap();
+        let (d1, m1) = cache.paths("aa01");
+        let (d2, m2) = cache.paths("aa02");
+        std::fs::copy(&d2, &d1).unwrap();
+        std::fs::copy(&m2, &m1).unwrap();
+        match cache.get("aa01", "T") {
+            Lookup::Corrupt(why) => assert!(why.contains("names the entry aa02"), "{why}"),
+            other => panic!("a swapped entry was {other:?}"),
+        }
+        match cache.get("aa02", "U") {
+            Lookup::Corrupt(why) => assert!(why.contains("holds a T, the node makes a U"), "{why}"),
+            other => panic!("a retyped entry was {other:?}"),
+        }
+        // A FIFO is never opened (reading one would wait for a writer forever).
+        std::fs::remove_file(&d2).unwrap();
+        let fifo = std::ffi::CString::new(d2.to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(fifo.as_ptr(), 0o600) }, 0);
+        match cache.get("aa02", "T") {
+            Lookup::Corrupt(why) => assert!(why.contains("not a regular file"), "{why}"),
+            other => panic!("a FIFO entry was {other:?}"),
+        }
+        let moved = cache.set_aside("aa02").unwrap();
+        assert_eq!(moved.len(), 2);
+        assert!(moved.iter().all(|p| p.starts_with(dir.join(DAMAGED_DIR))));
+        assert!(matches!(cache.get("aa02", "T"), Lookup::Miss));
+        cache.put("aa02", &b, "k", "1").unwrap();
+        assert!(matches!(cache.get("aa02", "T"), Lookup::Hit(x) if x.hash == b.hash));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn the_sweep_spares_temp_files_younger_than_a_held_lock() {
+        use std::time::Duration;
+        let dir =
+            std::env::temp_dir().join(format!("frostrock-cache-sweep-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let cache = Cache::new(&dir);
+        let sub = dir.join("ab");
+        std::fs::create_dir_all(&sub).unwrap();
+        let old = sub.join(".ab01.json.tmp.1.2.3");
+        std::fs::write(&old, b"half").unwrap();
+        std::thread::sleep(Duration::from_millis(30));
+        let held = cache.lock("ab02").unwrap();
+        std::thread::sleep(Duration::from_millis(30));
+        let young = sub.join(".ab02.json.tmp.4.5.6");
+        std::fs::write(&young, b"being written").unwrap();
+        assert_eq!(cache.sweep_temp_files().unwrap(), 1);
+        assert!(!old.exists() && young.exists());
+        drop(held);
+        std::thread::sleep(Duration::from_millis(30));
+        assert_eq!(cache.sweep_temp_files().unwrap(), 1);
+        assert!(!young.exists());
+        assert_eq!(cache.sweep_temp_files().unwrap(), 0);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -191,6 +191,9 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
             } else {
                 run::run(&pipeline, &registry, &opts)?
             };
+            for n in &s.notes {
+                eprintln!("note: {n}");
+            }
             for w in &s.warnings {
                 eprintln!("warning: {w}");
             }
@@ -213,7 +216,7 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
                     })
                     .collect();
                 out(&serde_json::to_string_pretty(&json!({
-                    "run_id": s.run_id, "log": s.log, "report": s.report, "nodes": nodes, "warnings": s.warnings,
+                    "run_id": s.run_id, "log": s.log, "report": s.report, "nodes": nodes, "warnings": s.warnings, "notes": s.notes,
                 })).unwrap_or_default());
             } else {
                 let hits = s.results.iter().filter(|r| r.status == Status::Hit).count();
@@ -340,33 +343,25 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
                 out(&serde_json::to_string_pretty(&r).unwrap_or_default());
             } else {
                 for n in &r.nodes {
-                    out(&format!(
-                        "{} {}",
-                        if n.matches { "ok      " } else { "DIFFERS " },
-                        n.id
-                    ));
+                    let word = match (n.recorded, n.matches) {
+                        (false, _) => "MISSING ",
+                        (true, true) => "ok      ",
+                        (true, false) => "DIFFERS ",
+                    };
+                    out(&format!("{word}{}", n.id));
                 }
             }
-            match r.first_mismatch {
-                Some(id) => Err(AppError::Failed(format!(
-                    "replay differs from the log first at node {id}"
-                ))),
-                None => {
-                    if !json {
-                        out(&format!(
-                            "replay: all {} nodes match the log",
-                            r.nodes.len()
-                        ));
-                    }
-                    Ok(())
-                }
+            let ok = r.verdict()?;
+            if !json {
+                out(&ok);
             }
+            Ok(())
         }
         Command::Recover { log, output } => {
             let output = output.unwrap_or_else(|| log.with_extension("recovered.mcap"));
             let rep = crate::log::recover(&log, &output)
                 .map_err(|e| AppError::BadInput(format!("{}: {e}", log.display())))?;
-            out(&format!("wrote {} ({rep:?})", output.display()));
+            out(&crate::inspect::recover_text(&log, &output, &rep));
             Ok(())
         }
         Command::Stages { json } => {

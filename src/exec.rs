@@ -148,14 +148,16 @@ pub fn execute_only(
     only: Option<&BTreeSet<usize>>,
     obs: &dyn RunObserver,
 ) -> Vec<NodeResult> {
+    let n = plan.instances.len();
+    let all: BTreeSet<usize> = (0..n).collect();
+    let wanted = only.map_or(all, |o| with_ancestors(plan, o));
+    let (threads, _) = thread_count(plan, &wanted, opts.jobs);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs)
+        .num_threads(threads)
         .build()
         .expect("thread pool");
-    let n = plan.instances.len();
     let mut results: Vec<Option<NodeResult>> = vec![None; n];
-    if let Some(only) = only {
-        let wanted = with_ancestors(plan, only);
+    if only.is_some() {
         for (i, slot) in results
             .iter_mut()
             .enumerate()
@@ -309,7 +311,8 @@ fn run_one(
     // process computes the same entry) and look again before computing.
     let lookup = opts.use_cache && !forced(opts, inst);
     let mut lock = None;
-    for attempt in 0..2 {
+    let mut corrupt = None;
+    for _attempt in 0..2 {
         if lookup {
             match cache.get_timed(key, inst.stage.output_type()) {
                 (Lookup::Hit(a), compute_s) => {
@@ -326,11 +329,8 @@ fn run_one(
                     obs.node_finished(inst, &r);
                     return r;
                 }
-                (Lookup::Corrupt(why), _) if attempt == 0 => warnings.push(format!(
-                    "cache entry of {} is corrupt ({why}); recomputing",
-                    inst.id
-                )),
-                _ => {}
+                (Lookup::Corrupt(why), _) => corrupt = Some(why),
+                (Lookup::Miss, _) => corrupt = None,
             }
         }
         if !opts.use_cache || lock.is_some() {
@@ -346,6 +346,11 @@ fn run_one(
                 break;
             }
         }
+    }
+    // Seen again with the lock held (or no lock to be had): set it aside,
+    // so the recomputed entry can take its place.
+    if let Some(why) = corrupt {
+        warnings.push(set_aside_warning(cache, key, &inst.id, &why));
     }
     let out = |j: usize| {
         results[j]
@@ -434,4 +439,60 @@ fn run_one(
     };
     obs.node_finished(inst, &r);
     r
+}
+
+/// Moves a corrupt entry aside and says so (or why it could not be).
+pub(crate) fn set_aside_warning(cache: &Cache, key: &str, id: &str, why: &str) -> String {
+    match cache.set_aside(key) {
+        Ok(moved) => format!(
+            "cache entry of {id} is corrupt ({why}); moved aside to {}; recomputing",
+            moved
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Err(e) => format!(
+            "cache entry of {id} is corrupt ({why}) and could not be moved aside ({e}); recomputing"
+        ),
+    }
+}
+
+/// The most instances of `wanted` that can run at once: the largest wave
+/// of the executor, which runs every instance whose inputs are done, so an
+/// instance's wave is one more than its deepest input's.
+pub fn widest_wave(plan: &Plan, wanted: &BTreeSet<usize>) -> usize {
+    let mut wave = vec![0usize; plan.instances.len()];
+    let mut width: std::collections::BTreeMap<usize, usize> = Default::default();
+    // Plan order is topological: inputs come first.
+    for (i, inst) in plan.instances.iter().enumerate() {
+        wave[i] = deps(inst).iter().map(|&j| wave[j] + 1).max().unwrap_or(0);
+        if wanted.contains(&i) {
+            *width.entry(wave[i]).or_default() += 1;
+        }
+    }
+    width.values().copied().max().unwrap_or(0)
+}
+
+/// The worker threads a run uses for `jobs` asked (0: one a CPU), and a
+/// note when the request was capped. Threads beyond both the widest wave
+/// and the CPU count cannot help (a node's own parallel loops run on the
+/// same pool, so the CPU count stays available) and cost: `-j 10000` spent
+/// minutes starting and stealing between idle threads.
+pub fn thread_count(plan: &Plan, wanted: &BTreeSet<usize>, jobs: usize) -> (usize, Option<String>) {
+    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if jobs == 0 {
+        return (cpus, None);
+    }
+    let wave = widest_wave(plan, wanted);
+    let cap = wave.max(cpus);
+    if jobs <= cap {
+        return (jobs, None);
+    }
+    (
+        cap,
+        Some(format!(
+            "-j {jobs} capped at {cap}: at most {wave} node(s) of this run can run at once and the machine has {cpus} CPU(s)"
+        )),
+    )
 }

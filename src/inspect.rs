@@ -17,6 +17,7 @@ pub fn summary_json(path: &Path) -> Result<serde_json::Value, AppError> {
     let run = log::read_run(path).map_err(|e| bad(path, e))?;
     Ok(serde_json::json!({
         "complete": run.complete,
+        "intact": run.damage.is_empty(),
         "run_id": run.meta.as_ref().map(|m| m.run_id.clone()),
         "pipeline": run.meta.as_ref().map(|m| serde_json::json!({"name": m.pipeline_name, "path": m.pipeline_path, "text": m.pipeline_text, "tool_version": m.tool_version, "matrix": m.matrix})),
         "nodes": run.nodes.iter().map(|n| serde_json::json!({
@@ -26,7 +27,74 @@ pub fn summary_json(path: &Path) -> Result<serde_json::Value, AppError> {
         })).collect::<Vec<_>>(),
         "channels": run.channels,
         "attachments": run.attachments,
+        "damage": run.damage,
+        "missing_nodes": missing_nodes(&run),
+        "artifact_lost": artifact_lost(&run),
     }))
+}
+
+/// Planned nodes with no record in the log (cut off or lost with a damaged
+/// chunk), in plan order.
+pub fn missing_nodes(run: &log::RunLog) -> Vec<String> {
+    let planned = run.meta.as_ref().map(|m| m.planned_nodes.as_slice());
+    planned
+        .unwrap_or_default()
+        .iter()
+        .filter(|id| run.node(id).is_none())
+        .cloned()
+        .collect()
+}
+
+/// Recorded nodes that succeeded but whose artifact message is not in the
+/// log (lost with a damaged chunk).
+pub fn artifact_lost(run: &log::RunLog) -> Vec<String> {
+    run.nodes
+        .iter()
+        .filter(|n| n.error.is_none())
+        .filter(|n| {
+            run.channel(&log::artifact_topic(&n.id))
+                .is_none_or(|c| c.messages == 0)
+        })
+        .map(|n| n.id.clone())
+        .collect()
+}
+
+/// What the text summary says of the log's integrity: damage, a cut, the
+/// planned nodes without a record; or that every check passed.
+fn integrity_text(run: &log::RunLog) -> String {
+    let mut s = String::new();
+    if !run.damage.is_empty() {
+        s += &format!(
+            "the log is damaged: {} part(s) failed verification and were skipped, every other record was read:\n",
+            run.damage.len()
+        );
+        for d in &run.damage {
+            s += &format!("  - {d}\n");
+        }
+    }
+    if !run.complete {
+        s += "the log was cut short (no footer): shown up to the cut (`frostrock recover` writes a whole copy)\n";
+    }
+    let missing = missing_nodes(run);
+    if !missing.is_empty() {
+        let planned = run.meta.as_ref().map_or(0, |m| m.planned_nodes.len());
+        s += &format!(
+            "{} of {planned} planned nodes have no record in the log: {}\n",
+            missing.len(),
+            missing.join(", ")
+        );
+    }
+    let lost = artifact_lost(run);
+    if !lost.is_empty() {
+        s += &format!(
+            "nodes whose record survived but whose artifact was lost: {}\n",
+            lost.join(", ")
+        );
+    }
+    if s.is_empty() {
+        s += "verified: every chunk, attachment, data-section and summary CRC, and the summary's counts\n";
+    }
+    s
 }
 
 /// The log summary as text.
@@ -39,9 +107,7 @@ pub fn summary_text(path: &Path) -> Result<String, AppError> {
             m.run_id, m.pipeline_name, m.pipeline_path, m.tool_version
         );
     }
-    if !run.complete {
-        s += "the log was cut short: shown up to its last complete part (`frostrock recover` writes a whole copy)\n";
-    }
+    s += &integrity_text(&run);
     s += &format!("\n{} nodes:\n", run.nodes.len());
     for n in &run.nodes {
         let status = match &n.error {
@@ -99,6 +165,49 @@ fn phase_times_text(nodes: &[log::NodeRecord]) -> String {
         return s;
     }
     format!("\nwhere the time went (wall-clock s per solver phase; not deterministic, kept in the log only):\n{s}")
+}
+
+/// What `frostrock recover` says it did.
+pub fn recover_text(input: &Path, output: &Path, r: &log::RecoverReport) -> String {
+    let mut s = format!(
+        "wrote {}: {} node records, {} messages on {} channels, {} attachments, {} metadata records\n",
+        output.display(),
+        r.nodes,
+        r.messages,
+        r.channels,
+        r.attachments,
+        r.metadata
+    );
+    let state = match (r.input_complete, r.input_truncated) {
+        (true, _) => "finished",
+        (false, true) => "cut short",
+        (false, false) => "without footer",
+    };
+    s += &format!("{} was {state}", input.display());
+    if r.damage.is_empty() {
+        s += " and no part of it is damaged\n";
+    } else {
+        s += &format!(
+            "; {} damaged part(s) were left out, every intact record copied:\n",
+            r.damage.len()
+        );
+        for d in &r.damage {
+            s += &format!("  - {d}\n");
+        }
+    }
+    if r.messages_dropped > 0 {
+        s += &format!(
+            "{} messages left out: their channel record was lost\n",
+            r.messages_dropped
+        );
+    }
+    if r.channels_without_schema > 0 {
+        s += &format!(
+            "{} channels copied without their schema, which was lost\n",
+            r.channels_without_schema
+        );
+    }
+    s
 }
 
 /// One node's artifact as JSON.

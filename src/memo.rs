@@ -47,15 +47,25 @@ impl Memo for CacheMemo<'_> {
             .collect();
         // The key a plain node of this kind, params and inputs would get.
         let key = node_key(kind, version, params, None, inputs, &[]);
+        let mut corrupt = false;
         if self.enabled {
-            if let Lookup::Hit(a) = self.cache.get(&key, type_name) {
-                return Ok((a, true));
+            match self.cache.get(&key, type_name) {
+                Lookup::Hit(a) => return Ok((a, true)),
+                Lookup::Corrupt(_) => corrupt = true,
+                Lookup::Miss => {}
             }
         }
         let a = compute()?;
         if self.enabled {
-            // A failed write only costs a recomputation next time.
-            let _ = self.cache.put(&key, &a, kind, version);
+            // Written under the entry's lock, like a node's entry, so a
+            // sweep of temp files never takes this writer's. A failed write
+            // only costs a recomputation next time.
+            if let Ok(_lock) = self.cache.lock(&key) {
+                if corrupt {
+                    let _ = self.cache.set_aside(&key);
+                }
+                let _ = self.cache.put(&key, &a, kind, version);
+            }
         }
         Ok((a, false))
     }

@@ -1,7 +1,11 @@
 //! `frostrock replay RUN.mcap`: recompute every node from the log alone
 //! (its pipeline text and the input files attached to it), with an empty
-//! cache, and check each output hash against the one logged.
+//! cache, and check each output hash against the one logged. The log is
+//! verified as it is read (`log::read_run`): a replay passes only if every
+//! node the run planned has a record, recomputes to its hash, and no part
+//! of the log is damaged.
 
+use std::collections::BTreeSet;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -32,40 +36,118 @@ impl FileSource for LogFiles<'_> {
 pub struct ReplayedNode {
     /// Expanded id.
     pub id: String,
-    /// Hash in the log.
+    /// Hash in the log (None: the node failed, or has no record).
     pub logged: Option<String>,
     /// Hash recomputed now.
     pub replayed: Option<String>,
-    /// Whether they agree.
+    /// The log holds a record of this node.
+    pub recorded: bool,
+    /// Whether it was recorded and the hashes agree.
     pub matches: bool,
 }
 
 /// The outcome of a replay.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ReplayReport {
-    /// Nodes in plan order.
+    /// The nodes the run planned, in plan order.
     pub nodes: Vec<ReplayedNode>,
-    /// The first node whose hash differs (or that is missing), if any.
+    /// The first recorded node whose hash differs, if any.
     pub first_mismatch: Option<String>,
     /// Whether the log was complete (not cut short).
     pub log_complete: bool,
+    /// Planned nodes without a record in the log (cut off, or lost with a
+    /// damaged chunk): recomputed, but with nothing to compare against.
+    pub unrecorded: Vec<String>,
+    /// The log's damaged parts.
+    pub damage: Vec<log::Damage>,
+}
+
+impl ReplayReport {
+    /// Ok only if every node the run planned was recorded, recomputed and
+    /// matched, and no part of the log is damaged. A damaged or cut log is
+    /// bad input (exit 2); a difference on an intact log a failure (exit 1).
+    pub fn verdict(&self) -> Result<String, AppError> {
+        let matched = self.nodes.iter().filter(|n| n.matches).count();
+        let total = self.nodes.len();
+        if !self.damage.is_empty() || !self.unrecorded.is_empty() {
+            let mut msg = format!(
+                "replay: the log does not hold the whole run: {matched} of {total} planned nodes recorded and matched"
+            );
+            if !self.unrecorded.is_empty() {
+                msg += &format!(
+                    "; {} have no record in the log ({})",
+                    self.unrecorded.len(),
+                    self.unrecorded.join(", ")
+                );
+            }
+            if let Some(id) = &self.first_mismatch {
+                msg += &format!("; the replay differs from the log first at node {id}");
+            }
+            for d in &self.damage {
+                msg += &format!("\n  damaged: {d}");
+            }
+            return Err(AppError::BadInput(msg));
+        }
+        if let Some(id) = &self.first_mismatch {
+            return Err(AppError::Failed(format!(
+                "replay differs from the log first at node {id} ({matched} of {total} nodes match)"
+            )));
+        }
+        let mut ok = format!("replay: all {total} nodes match the log");
+        if !self.log_complete {
+            ok += " (the log has no footer: `frostrock recover` writes a whole copy)";
+        }
+        Ok(ok)
+    }
 }
 
 /// Replay a log.
 pub fn replay(path: &Path, registry: &Registry, jobs: usize) -> Result<ReplayReport, AppError> {
-    let run =
-        log::read_run(path).map_err(|e| AppError::BadInput(format!("{}: {e}", path.display())))?;
-    let meta = run.meta.as_ref().ok_or_else(|| {
-        AppError::BadInput(format!(
-            "{}: the log has no run metadata, so there is nothing to replay",
-            path.display()
-        ))
-    })?;
-    let source = Source {
-        path: meta.pipeline_path.clone().into(),
-        text: meta.pipeline_text.clone().into(),
+    let bad = |e: &dyn std::fmt::Display| AppError::BadInput(format!("{}: {e}", path.display()));
+    let run = log::read_run(path).map_err(|e| bad(&e))?;
+    let damaged = || {
+        run.damage
+            .iter()
+            .map(|d| format!("; damaged: {d}"))
+            .collect::<String>()
     };
-    let plan = plan_from_source(source, registry, &LogFiles(path))?;
+    // The pipeline text is in the run metadata and in an attachment.
+    let (pipeline_path, text) = match &run.meta {
+        Some(m) => (m.pipeline_path.clone(), m.pipeline_text.clone()),
+        None => match log::attachment(path, log::PIPELINE_ATTACHMENT) {
+            Ok(Some(b)) => (
+                "pipeline.toml".to_string(),
+                String::from_utf8_lossy(&b).into_owned(),
+            ),
+            Ok(None) | Err(_) => {
+                return Err(bad(&format!(
+                    "the log has neither its run metadata nor the pipeline file, so there is nothing to replay{}",
+                    damaged()
+                )))
+            }
+        },
+    };
+    let source = Source {
+        path: pipeline_path.into(),
+        text: text.into(),
+    };
+    let plan = plan_from_source(source, registry, &LogFiles(path)).map_err(|e| match e {
+        AppError::BadInput(m) => AppError::BadInput(format!("{m}{}", damaged())),
+        e => e,
+    })?;
+    // The nodes the run planned (all of the pipeline's when the log does
+    // not say, or a cluster unit's).
+    let planned: Vec<String> = match run.meta.as_ref().map(|m| &m.planned_nodes) {
+        Some(p) if !p.is_empty() => p.clone(),
+        _ => plan.instances.iter().map(|i| i.id.clone()).collect(),
+    };
+    let selection: BTreeSet<usize> = plan
+        .instances
+        .iter()
+        .enumerate()
+        .filter(|(_, inst)| planned.contains(&inst.id))
+        .map(|(i, _)| i)
+        .collect();
     let tmp = std::env::temp_dir().join(format!(
         "frostrock-replay-{}-{}",
         std::process::id(),
@@ -73,7 +155,7 @@ pub fn replay(path: &Path, registry: &Registry, jobs: usize) -> Result<ReplayRep
     ));
     let cache = Cache::new(&tmp);
     let obs = LogObserver::new(&plan, None, false);
-    let results = exec::execute(
+    let results = exec::execute_only(
         &plan,
         &cache,
         &ExecOptions {
@@ -81,38 +163,41 @@ pub fn replay(path: &Path, registry: &Registry, jobs: usize) -> Result<ReplayRep
             use_cache: false,
             jobs,
         },
+        Some(&selection),
         &obs,
     );
     let _ = obs.finish();
     let _ = std::fs::remove_dir_all(&tmp);
     let mut nodes = Vec::new();
-    for r in &results {
-        let id = plan.instances[r.index].id.clone();
-        let logged = run.nodes.iter().find(|n| n.id == id);
-        let Some(logged) = logged else {
-            // A log cut short lacks the nodes after the cut: nothing to compare.
-            if run.complete {
-                nodes.push(ReplayedNode {
-                    id,
-                    logged: None,
-                    replayed: r.output.as_ref().map(|a| a.hash.clone()),
-                    matches: false,
-                });
-            }
-            continue;
-        };
-        let replayed = r.output.as_ref().map(|a| a.hash.clone());
+    for id in &planned {
+        let replayed = plan
+            .instances
+            .iter()
+            .position(|inst| inst.id == *id)
+            .and_then(|i| results[i].output.as_ref().map(|a| a.hash.clone()));
+        let logged = run.node(id);
         nodes.push(ReplayedNode {
-            id,
-            matches: logged.output_hash == replayed,
-            logged: logged.output_hash.clone(),
+            id: id.clone(),
+            logged: logged.and_then(|n| n.output_hash.clone()),
+            recorded: logged.is_some(),
+            matches: logged.is_some_and(|n| n.output_hash == replayed),
             replayed,
         });
     }
-    let first_mismatch = nodes.iter().find(|n| !n.matches).map(|n| n.id.clone());
+    let first_mismatch = nodes
+        .iter()
+        .find(|n| n.recorded && !n.matches)
+        .map(|n| n.id.clone());
+    let unrecorded = nodes
+        .iter()
+        .filter(|n| !n.recorded)
+        .map(|n| n.id.clone())
+        .collect();
     Ok(ReplayReport {
         nodes,
         first_mismatch,
         log_complete: run.complete,
+        unrecorded,
+        damage: run.damage.clone(),
     })
 }

@@ -45,6 +45,9 @@ pub struct RunSummary {
     pub results: Vec<NodeResult>,
     /// Warnings met (corrupt cache entries, negative E_a, logging problems).
     pub warnings: Vec<String>,
+    /// What the run adjusted on its own and says on stderr (a `-j` capped,
+    /// stale temp files swept from the cache); nothing about the results.
+    pub notes: Vec<String>,
 }
 
 /// Read, parse and check a pipeline file.
@@ -135,6 +138,25 @@ pub fn run_plan(
     let writer = RunLogWriter::create(&log, &meta)
         .map_err(|e| AppError::Failed(format!("cannot write {}: {e}", log.display())))?;
     let cache = Cache::new(cache_dir(path, opts.cache.as_deref()));
+    let mut notes = Vec::new();
+    if !opts.no_cache {
+        match cache.sweep_temp_files() {
+            Ok(0) => {}
+            Ok(n) => notes.push(format!(
+                "removed {n} stale temporary file(s) from the cache {} (left by a writer that was killed mid-write)",
+                cache.dir().display()
+            )),
+            Err(e) => notes.push(format!(
+                "could not sweep stale temporary files from the cache {}: {e}",
+                cache.dir().display()
+            )),
+        }
+    }
+    let wanted = match selection {
+        Some(s) => exec::with_ancestors(&plan, s),
+        None => (0..plan.instances.len()).collect(),
+    };
+    notes.extend(exec::thread_count(&plan, &wanted, opts.jobs).1);
     let exec_opts = ExecOptions {
         force: opts.force.clone(),
         use_cache: !opts.no_cache,
@@ -170,6 +192,7 @@ pub fn run_plan(
         report,
         results,
         warnings,
+        notes,
     })
 }
 

@@ -4,6 +4,8 @@
 //! same hashes as a run without a cache, and a process killed mid-run
 //! leaves nothing a later run takes for an entry.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -86,22 +88,6 @@ fn misses(o: &Outcome) -> usize {
     o.0.values().filter(|(c, _)| c == "miss").count()
 }
 
-fn temp_files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for sub in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        for f in std::fs::read_dir(sub.path())
-            .into_iter()
-            .flatten()
-            .flatten()
-        {
-            if f.file_name().to_string_lossy().contains(".tmp.") {
-                out.push(f.path());
-            }
-        }
-    }
-    out
-}
-
 #[test]
 fn concurrent_writers_compute_each_entry_once_and_never_corrupt_the_cache() {
     let dir = scratch("writers");
@@ -169,7 +155,7 @@ fn concurrent_writers_compute_each_entry_once_and_never_corrupt_the_cache() {
             after.1
         );
         assert_eq!(
-            temp_files(&cache),
+            common::temp_files(&cache),
             Vec::<PathBuf>::new(),
             "round {round}: no temp file left behind"
         );

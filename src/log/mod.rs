@@ -45,6 +45,8 @@
 mod csv;
 mod error;
 mod foxglove;
+#[cfg(test)]
+mod fuzz_tests;
 mod ids;
 mod read;
 mod records;
@@ -60,8 +62,8 @@ pub use error::LogError;
 pub use foxglove::foxglove_schema;
 pub use read::{attachment, node_artifact, read_run, series_csv};
 pub use records::{
-    CacheStatus, ChannelInfo, FileRecord, InputRecord, NodeRecord, PhaseSeconds, RunLog, RunMeta,
-    Series,
+    CacheStatus, ChannelInfo, Damage, FileRecord, InputRecord, LostMessages, NodeRecord,
+    PhaseSeconds, RunLog, RunMeta, Series,
 };
 pub use recover::{recover, RecoverReport};
 pub use write::RunLogWriter;

@@ -1,33 +1,49 @@
 //! Reading a run log back: the run, its nodes, one artifact, one
 //! attachment, one series as CSV.
 //!
-//! Every reader here uses the tolerant linear [`super::scan`], so it works
-//! the same on a finished log and on one cut short by a killed run.
+//! Every reader here uses the verified linear [`super::scan`], so it works
+//! the same on a finished log, on one cut short by a killed run, and on one
+//! with damaged records (each costs only itself).
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use mcap::records::Record;
 
-use super::scan::scan;
+use super::ids::NODES_CHANNEL;
+use super::scan::{scan, scan_source};
 use super::{
     artifact_topic, csv, ChannelInfo, LogError, NodeRecord, RunLog, RunMeta, NODES_TOPIC,
     RUN_METADATA,
 };
 
 /// Reads everything readable in the log at `path`: run description, node
-/// records, channels with message counts, attachment names, and whether the
-/// file is complete. A truncated file gives what precedes its last complete
-/// chunk or record, with `complete == false`; a file that is not MCAP is an
-/// error.
+/// records, channels with message counts, attachment names, whether the
+/// file is complete, and what is damaged. Every chunk and attachment is
+/// verified (see [`super::scan`]); a damaged one is skipped and listed in
+/// [`RunLog::damage`], the rest read. A truncated file gives what precedes
+/// the cut, with `complete == false`; a file that is not MCAP is an error.
 pub fn read_run(path: &Path) -> Result<RunLog, LogError> {
+    let file = std::fs::File::open(path).map_err(|e| LogError::io(path, e))?;
+    let len = file.metadata().map_err(|e| LogError::io(path, e))?.len();
+    read_run_from(path, file, len)
+}
+
+/// [`read_run`] over any seekable source of `len` bytes (`path` names it in
+/// errors).
+pub(crate) fn read_run_from(
+    path: &Path,
+    src: impl std::io::Read + std::io::Seek,
+    len: u64,
+) -> Result<RunLog, LogError> {
     let mut schemas: BTreeMap<u16, String> = BTreeMap::new();
     let mut channels: BTreeMap<u16, (String, u16)> = BTreeMap::new();
     let mut counts: BTreeMap<u16, u64> = BTreeMap::new();
     let mut meta = None;
     let mut nodes = Vec::new();
     let mut attachments = Vec::new();
-    let end = scan(path, |record| {
+    let mut meta_damage = None;
+    let mut visit = |record: &Record<'_>| {
         match record {
             Record::Schema { header, .. } => {
                 schemas.insert(header.id, header.name.clone());
@@ -36,24 +52,48 @@ pub fn read_run(path: &Path) -> Result<RunLog, LogError> {
                 channels.insert(c.id, (c.topic.clone(), c.schema_id));
             }
             Record::Message { header, data } => {
-                let Some((topic, _)) = channels.get(&header.channel_id) else {
-                    return Ok(());
-                };
                 *counts.entry(header.channel_id).or_insert(0) += 1;
-                if topic == NODES_TOPIC {
+                // A frostrock log's `/nodes` is channel 1 (ids.rs), so its
+                // records read even when the chunk holding the channel
+                // record was damaged.
+                let is_nodes = match channels.get(&header.channel_id) {
+                    Some((topic, _)) => topic == NODES_TOPIC,
+                    None => header.channel_id == NODES_CHANNEL,
+                };
+                if is_nodes {
                     let node: NodeRecord =
                         serde_json::from_slice(data).map_err(|e| corrupt(path, NODES_TOPIC, e))?;
                     nodes.push(node);
                 }
             }
             Record::Metadata(m) if m.name == RUN_METADATA && meta.is_none() => {
-                meta = Some(meta_from_map(path, &m.metadata)?);
+                // The metadata record has no CRC of its own: one that does
+                // not decode is damage (the data section's CRC says so too).
+                match meta_from_map(path, &m.metadata) {
+                    Ok(m) => meta = Some(m),
+                    Err(e) => meta_damage = Some(e.to_string()),
+                }
             }
             Record::Attachment { header, .. } => attachments.push(header.name.clone()),
             _ => {}
         }
         Ok(())
-    })?;
+    };
+    let end = scan_source(path, src, len, |r| visit(r).map(|()| true))?;
+    // Channels whose record was lost but whose messages were read are
+    // named from the summary, if the file has one.
+    for id in counts.keys() {
+        if !channels.contains_key(id) {
+            let topic = end.topics.get(id).cloned().unwrap_or_else(|| {
+                if *id == NODES_CHANNEL {
+                    NODES_TOPIC.to_string()
+                } else {
+                    format!("channel {id} (its channel record was lost)")
+                }
+            });
+            channels.insert(*id, (topic, 0));
+        }
+    }
     let channels = channels
         .iter()
         .map(|(id, (topic, schema_id))| ChannelInfo {
@@ -63,12 +103,25 @@ pub fn read_run(path: &Path) -> Result<RunLog, LogError> {
             messages: counts.get(id).copied().unwrap_or(0),
         })
         .collect();
+    let mut damage = end.damage;
+    if let Some(reason) = meta_damage {
+        damage.insert(
+            0,
+            super::Damage {
+                offset: 0,
+                record: format!("metadata {RUN_METADATA:?}"),
+                reason,
+                lost: vec![],
+            },
+        );
+    }
     Ok(RunLog {
         meta,
         nodes,
         channels,
         attachments,
-        complete: end.complete,
+        complete: end.complete && !end.truncated,
+        damage,
     })
 }
 
@@ -78,7 +131,7 @@ pub fn node_artifact(path: &Path, node_id: &str) -> Result<Option<serde_json::Va
     let topic = artifact_topic(node_id);
     let mut channel = None;
     let mut found: Option<serde_json::Value> = None;
-    scan(path, |record| {
+    let end = scan(path, |record| {
         match record {
             Record::Channel(c) if c.topic == topic => channel = Some(c.id),
             Record::Message { header, data }
@@ -90,15 +143,22 @@ pub fn node_artifact(path: &Path, node_id: &str) -> Result<Option<serde_json::Va
         }
         Ok(())
     })?;
+    if found.is_none() {
+        if let Some(d) = lost_on(&end.damage, &topic) {
+            return Err(corrupt(path, &topic, d));
+        }
+    }
     Ok(found)
 }
 
 /// The bytes of the attachment called `name` (the pipeline file is
 /// [`super::PIPELINE_ATTACHMENT`], input files their path as written in the
 /// pipeline), or `None` if there is none.
+///
+/// A damaged copy (its CRC fails) is an error that says so, not `None`.
 pub fn attachment(path: &Path, name: &str) -> Result<Option<Vec<u8>>, LogError> {
     let mut found = None;
-    scan(path, |record| {
+    let end = scan(path, |record| {
         if let Record::Attachment { header, data, .. } = record {
             if header.name == name && found.is_none() {
                 found = Some(data.to_vec());
@@ -106,7 +166,20 @@ pub fn attachment(path: &Path, name: &str) -> Result<Option<Vec<u8>>, LogError> 
         }
         Ok(())
     })?;
+    if found.is_none() {
+        let record = format!("attachment {name:?}");
+        if let Some(d) = end.damage.iter().find(|d| d.record == record) {
+            return Err(corrupt(path, &record, d));
+        }
+    }
     Ok(found)
+}
+
+/// The damage that lost messages of `topic`, if any.
+fn lost_on<'a>(damage: &'a [super::Damage], topic: &str) -> Option<&'a super::Damage> {
+    damage
+        .iter()
+        .find(|d| d.lost.iter().any(|l| l.topic == topic))
 }
 
 /// One recorded series as CSV: a header line of its columns, then one line
@@ -115,7 +188,7 @@ pub fn attachment(path: &Path, name: &str) -> Result<Option<Vec<u8>>, LogError> 
 pub fn series_csv(path: &Path, topic: &str) -> Result<String, LogError> {
     let mut channel: Option<(u16, Vec<String>)> = None;
     let mut rows: Vec<(u64, Vec<f64>)> = Vec::new();
-    scan(path, |record| {
+    let end = scan(path, |record| {
         match record {
             Record::Channel(c) if c.topic == topic && channel.is_none() => {
                 let columns = c
@@ -138,6 +211,9 @@ pub fn series_csv(path: &Path, topic: &str) -> Result<String, LogError> {
         }
         Ok(())
     })?;
+    if let Some(d) = lost_on(&end.damage, topic) {
+        return Err(corrupt(path, topic, format!("rows were lost: {d}")));
+    }
     let Some((_, columns)) = channel else {
         return Err(LogError::NoSuchTopic {
             path: path.to_path_buf(),
@@ -411,25 +487,141 @@ mod tests {
         if let Ok(log) = read_run(&p) {
             assert!(!log.complete && log.nodes.is_empty());
         }
-        // Flipped bytes anywhere in a real log: an error or a prefix of the
-        // nodes; among them the opcode of each node's chunk (the first byte
-        // after the previous node's), which must not turn the chunk into a
-        // skippable unknown record.
+    }
+
+    /// Whether `got` is `want` with some elements left out, order kept.
+    fn subsequence(got: &[NodeRecord], want: &[NodeRecord]) -> bool {
+        let mut it = want.iter();
+        got.iter().all(|g| it.any(|w| w == g))
+    }
+
+    fn read_bytes(bytes: &[u8]) -> Result<RunLog, LogError> {
+        let cursor = std::io::Cursor::new(bytes);
+        read_run_from(Path::new("mem.mcap"), cursor, bytes.len() as u64)
+    }
+
+    #[test]
+    fn every_flipped_byte_of_a_finished_log_is_found_and_costs_one_record() {
+        // A flip anywhere (the opcodes and lengths of chunks among them) is
+        // reported, by a record's CRC, the data section's or the summary's,
+        // and loses at most the one node whose chunk it hit.
+        let dir = TempDir::new("flips");
         let fx = write_fixture(&dir, 10);
         let good = std::fs::read(&fx.path).unwrap();
-        let opcodes = fx.after_node[..fx.after_node.len() - 1].iter();
-        assert!(opcodes.clone().all(|&p| good[p as usize] == 0x06));
-        let flips = (0..good.len())
-            .step_by(37)
-            .chain(opcodes.map(|&p| p as usize));
-        for pos in flips {
+        let clean = read_bytes(&good).unwrap();
+        assert!(
+            clean.complete && clean.damage.is_empty(),
+            "{:?}",
+            clean.damage
+        );
+        for pos in 8..good.len() {
             let mut bad = good.clone();
             bad[pos] ^= 0x5A;
-            std::fs::write(&p, &bad).unwrap();
-            if let Ok(log) = read_run(&p) {
-                let n = log.nodes.len();
-                assert_eq!(log.nodes[..], fx.nodes[..n], "flip at {pos}");
+            let log = read_bytes(&bad).unwrap_or_else(|e| panic!("flip at {pos}: {e}"));
+            assert!(
+                !log.damage.is_empty() || !log.complete,
+                "flip at {pos} went unnoticed"
+            );
+            assert!(subsequence(&log.nodes, &fx.nodes), "flip at {pos}");
+            assert!(
+                log.nodes.len() >= 3,
+                "flip at {pos}: {} nodes",
+                log.nodes.len()
+            );
+        }
+        let mut bad = good.clone();
+        bad[3] ^= 1;
+        assert!(matches!(read_bytes(&bad), Err(LogError::NotMcap { .. })));
+    }
+
+    #[test]
+    fn a_damaged_chunk_says_what_it_held_and_the_nodes_after_it_read() {
+        let dir = TempDir::new("chunk");
+        let fx = write_fixture(&dir, 10);
+        let good = std::fs::read(&fx.path).unwrap();
+        // The middle of the second node's chunk (its compressed data).
+        let pos = ((fx.after_node[0] + fx.after_node[1]) / 2) as usize;
+        let mut bad = good.clone();
+        bad[pos] ^= 0x01;
+        // Finished, and cut short (no summary) after the third node.
+        for cut in [bad.len(), fx.after_node[2] as usize + 5] {
+            let log = read_bytes(&bad[..cut]).unwrap();
+            let ids: Vec<&str> = log.nodes.iter().map(|n| n.id.as_str()).collect();
+            let want = [PLAN[0], PLAN[2], PLAN[3]];
+            assert_eq!(ids, want[..ids.len()], "cut {cut}");
+            assert!(ids.len() >= 2, "cut {cut}");
+            assert_eq!(log.complete, cut == bad.len());
+            let d = &log.damage[0];
+            assert_eq!(d.record, "chunk", "{d}");
+            assert!(d.offset >= fx.after_node[0] && d.offset < pos as u64, "{d}");
+            let lost: Vec<(&str, u64)> = d
+                .lost
+                .iter()
+                .map(|l| (l.topic.as_str(), l.messages))
+                .collect();
+            // Without a summary, topics whose channel record was in the lost
+            // chunk are known by channel id only.
+            let finished = cut == bad.len();
+            for (topic, id, n) in [
+                ("/nodes", 1, 1),
+                ("/artifact/curves[test=t1]", 3, 1),
+                ("/series/curves[test=t1]/stress_strain", 70, 300),
+                ("/series/curves[test=t1]/force_balance", 71, 10),
+            ] {
+                let name = match finished || id == 1 {
+                    true => topic.to_string(),
+                    false => format!("channel {id}"),
+                };
+                assert!(lost.contains(&(name.as_str(), n)), "{lost:?}");
             }
+            // What the chunk held is explained, so the counts agree otherwise.
+            assert_eq!(log.damage.len(), 1, "{:?}", log.damage);
+            std::fs::write(dir.join("bad.mcap"), &bad[..cut]).unwrap();
+            let err = series_csv(
+                &dir.join("bad.mcap"),
+                "/series/curves[test=t1]/stress_strain",
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(
+                !finished || err.contains("rows were lost") && err.contains("chunk at byte"),
+                "{err}"
+            );
+            assert!(series_csv(&dir.join("bad.mcap"), "/series/signals[test=t1]/gauges").is_ok());
+        }
+    }
+
+    #[test]
+    fn a_damaged_attachment_costs_only_itself() {
+        let dir = TempDir::new("attach");
+        let fx = write_fixture(&dir, 10);
+        let mut bad = std::fs::read(&fx.path).unwrap();
+        let at = bad.windows(CSV_T1.len()).position(|w| w == CSV_T1).unwrap();
+        bad[at + 5] ^= 0x20;
+        let p = dir.join("bad.mcap");
+        std::fs::write(&p, &bad).unwrap();
+        let log = read_run(&p).unwrap();
+        assert!(log.complete);
+        assert_eq!(log.nodes, fx.nodes);
+        assert_eq!(log.attachments, vec![PIPELINE_ATTACHMENT]);
+        assert_eq!(log.damage.len(), 1, "{:?}", log.damage);
+        assert_eq!(log.damage[0].record, r#"attachment "data/t1.csv""#);
+        assert!(log.damage[0].reason.starts_with("CRC mismatch (stored 0x"));
+        let err = attachment(&p, "data/t1.csv").unwrap_err().to_string();
+        assert!(err.contains("CRC mismatch"), "{err}");
+        assert!(attachment(&p, PIPELINE_ATTACHMENT).unwrap().is_some());
+    }
+
+    #[test]
+    fn a_cut_log_is_not_damage() {
+        let dir = TempDir::new("cutnodmg");
+        let fx = write_fixture(&dir, 10);
+        let good = std::fs::read(&fx.path).unwrap();
+        for cut in 8..good.len() {
+            let log = read_bytes(&good[..cut]).unwrap();
+            assert!(!log.complete, "cut {cut}");
+            assert!(log.damage.is_empty(), "cut {cut}: {:?}", log.damage);
+            assert_eq!(log.nodes[..], fx.nodes[..log.nodes.len()], "cut {cut}");
         }
     }
 }

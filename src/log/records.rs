@@ -193,6 +193,54 @@ pub struct RunLog {
     /// True when the file has its summary, footer and end magic; false when
     /// it was cut short (a killed run) and only its complete part was read.
     pub complete: bool,
+    /// Records that failed verification (CRC, framing, the summary's
+    /// counts), each skipped whole; empty for an intact log. A log cut
+    /// short is not damage: its end is in `complete`.
+    pub damage: Vec<Damage>,
+}
+
+/// One damaged part of a log: what it was, where, why it was rejected, and
+/// the messages lost with it (as far as the log's indexes tell).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Damage {
+    /// Byte offset of the record (or of the unreadable bytes) in the file.
+    pub offset: u64,
+    /// What it is: `chunk`, `attachment "data/t1.csv"`, `metadata`,
+    /// `summary`, `unreadable bytes`.
+    pub record: String,
+    /// Why it was rejected, e.g. a CRC mismatch with both values.
+    pub reason: String,
+    /// Messages it held, per topic (from the message indexes that follow a
+    /// chunk, or the summary); empty when no index tells.
+    pub lost: Vec<LostMessages>,
+}
+
+/// Messages of one topic lost with a damaged record.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LostMessages {
+    /// Topic (or `channel <id>` when its channel record was lost too).
+    pub topic: String,
+    /// Number of messages.
+    pub messages: u64,
+}
+
+impl std::fmt::Display for Damage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} at byte {}: {}",
+            self.record, self.offset, self.reason
+        )?;
+        if !self.lost.is_empty() {
+            let parts: Vec<String> = self
+                .lost
+                .iter()
+                .map(|l| format!("{} on {}", l.messages, l.topic))
+                .collect();
+            write!(f, "; lost messages: {}", parts.join(", "))?;
+        }
+        Ok(())
+    }
 }
 
 impl RunLog {

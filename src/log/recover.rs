@@ -17,9 +17,10 @@ use std::path::{Path, PathBuf};
 use mcap::records::{MessageHeader, Record};
 use mcap::{Attachment, Writer};
 
+use super::ids::NODES_CHANNEL;
 use super::scan::{header, scan};
 use super::write::write_options;
-use super::{LogError, NODES_TOPIC};
+use super::{Damage, LogError, MESSAGE_ENCODING, NODES_TOPIC};
 
 /// What [`recover`] read and wrote.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -38,6 +39,14 @@ pub struct RecoverReport {
     pub metadata: usize,
     /// Attachments copied.
     pub attachments: usize,
+    /// Messages not copied: their channel record was lost with a damaged
+    /// chunk (except `/nodes`, whose id is fixed and which is re-declared).
+    pub messages_dropped: u64,
+    /// Channels copied without their schema, which was lost with a damaged
+    /// chunk (their messages are kept; Foxglove shows them untyped).
+    pub channels_without_schema: usize,
+    /// What was damaged in the input and left out of the copy.
+    pub damage: Vec<Damage>,
 }
 
 /// Reads what is readable in `input` and writes a complete, indexed copy to
@@ -80,6 +89,9 @@ fn copy(input: &Path, tmp: &Path) -> Result<RecoverReport, LogError> {
         nodes: 0,
         metadata: 0,
         attachments: 0,
+        messages_dropped: 0,
+        channels_without_schema: 0,
+        damage: vec![],
     };
     let mut schemas = BTreeSet::new();
     let mut channels = BTreeSet::new();
@@ -92,16 +104,16 @@ fn copy(input: &Path, tmp: &Path) -> Result<RecoverReport, LogError> {
                     .map_err(m)?;
                 schemas.insert(header.id);
             }
-            Record::Channel(c) if c.schema_id == 0 || schemas.contains(&c.schema_id) => {
+            Record::Channel(c) => {
+                let schema_id = if c.schema_id == 0 || schemas.contains(&c.schema_id) {
+                    c.schema_id
+                } else {
+                    report.channels_without_schema += 1;
+                    0
+                };
                 // A repeated identical channel record is accepted by the writer.
-                w.add_channel_with_id(
-                    c.id,
-                    c.schema_id,
-                    &c.topic,
-                    &c.message_encoding,
-                    &c.metadata,
-                )
-                .map_err(m)?;
+                w.add_channel_with_id(c.id, schema_id, &c.topic, &c.message_encoding, &c.metadata)
+                    .map_err(m)?;
                 if channels.insert(c.id) {
                     report.channels += 1;
                     if c.topic == NODES_TOPIC {
@@ -109,7 +121,27 @@ fn copy(input: &Path, tmp: &Path) -> Result<RecoverReport, LogError> {
                     }
                 }
             }
-            Record::Message { header, data } if channels.contains(&header.channel_id) => {
+            Record::Message { header, data } => {
+                if !channels.contains(&header.channel_id) {
+                    if header.channel_id != NODES_CHANNEL {
+                        report.messages_dropped += 1;
+                        return Ok(());
+                    }
+                    // `/nodes` lost its channel record with a damaged chunk;
+                    // its id is fixed (ids.rs), so it is declared again.
+                    w.add_channel_with_id(
+                        NODES_CHANNEL,
+                        0,
+                        NODES_TOPIC,
+                        MESSAGE_ENCODING,
+                        &Default::default(),
+                    )
+                    .map_err(m)?;
+                    channels.insert(NODES_CHANNEL);
+                    nodes_channel = Some(NODES_CHANNEL);
+                    report.channels += 1;
+                    report.channels_without_schema += 1;
+                }
                 let h = MessageHeader { ..*header };
                 w.write_to_known_channel(&h, data).map_err(m)?;
                 report.messages += 1;
@@ -136,8 +168,9 @@ fn copy(input: &Path, tmp: &Path) -> Result<RecoverReport, LogError> {
         }
         Ok(())
     })?;
-    report.input_complete = end.complete;
-    report.input_truncated = end.stopped_early;
+    report.input_complete = end.complete && !end.truncated;
+    report.input_truncated = end.truncated;
+    report.damage = end.damage;
     w.finish().map_err(m)?;
     let file = w
         .into_inner()

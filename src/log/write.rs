@@ -508,8 +508,8 @@ mod log_tests {
         })
         .unwrap();
         // Node, artifact and series schemas, each once in the data section
-        // and once in the summary.
-        assert_eq!(checked, 6);
+        // (the scan stops at its end; the summary repeats them).
+        assert_eq!(checked, 3);
     }
 
     #[test]

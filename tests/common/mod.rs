@@ -123,3 +123,20 @@ pub fn python_summary(log: &Path) -> serde_json::Value {
     );
     serde_json::from_slice(&out.stdout).unwrap()
 }
+
+/// Temp files (`.<name>.tmp.<pid>...`) in the entry folders of a cache.
+pub fn temp_files(cache: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for sub in std::fs::read_dir(cache).into_iter().flatten().flatten() {
+        for f in std::fs::read_dir(sub.path())
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
+            if f.file_name().to_string_lossy().contains(".tmp.") {
+                out.push(f.path());
+            }
+        }
+    }
+    out
+}
