@@ -592,6 +592,28 @@ mod tests {
     }
 
     #[test]
+    fn a_damaged_chunk_length_in_a_cut_log_is_damage_not_the_end() {
+        let dir = TempDir::new("chunklen");
+        let fx = write_fixture(&dir, 10);
+        let mut bad = std::fs::read(&fx.path).unwrap();
+        bad.truncate(fx.after_node[2] as usize + 5);
+        // The second node's chunk starts where the first node's ended: make
+        // its length run past the end of the file (by 64 KiB, a length the
+        // file could hold were it longer).
+        let at = fx.after_node[0] as usize;
+        assert_eq!(bad[at], 0x06);
+        bad[at + 3] ^= 0x01;
+        assert!(bad.len() < 1 << 16);
+        let log = read_bytes(&bad).unwrap();
+        let ids: Vec<&str> = log.nodes.iter().map(|n| n.id.as_str()).collect();
+        assert_eq!(ids, [PLAN[0], PLAN[2]]);
+        assert!(!log.complete);
+        assert_eq!(log.damage.len(), 1, "{:?}", log.damage);
+        assert_eq!(log.damage[0].offset, at as u64);
+        assert!(log.damage[0].reason.starts_with("record length damaged"));
+    }
+
+    #[test]
     fn a_damaged_attachment_costs_only_itself() {
         let dir = TempDir::new("attach");
         let fx = write_fixture(&dir, 10);

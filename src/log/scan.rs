@@ -220,9 +220,21 @@ pub(crate) fn scan_source<R: Read + Seek>(
         let plausible =
             (DATA_OPCODES.contains(&opcode) || DATA_OPCODES_TOO.contains(&opcode)) && rlen <= limit;
         if plausible && next > len && footer.is_none() {
-            // The file ends inside this record: cut short.
-            end.truncated = true;
-            break;
+            // The file ends inside this record: cut short, unless whole
+            // records follow (then this one's length was damaged).
+            let Some(resume) = resync(&mut input, pos + 1, len).map_err(io)? else {
+                end.truncated = true;
+                break;
+            };
+            end.damage.push(unreadable(
+                pos,
+                resume,
+                &format!("record length damaged (opcode 0x{opcode:02x}, length {rlen})"),
+            ));
+            lost_chunk = Some(end.damage.len() - 1);
+            data_crc = None;
+            pos = resume;
+            continue;
         }
         let jumps_a_start = starts
             .range(pos + 1..next.min(data_end + 1))
