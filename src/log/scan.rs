@@ -219,40 +219,29 @@ pub(crate) fn scan_source<R: Read + Seek>(
         let next = pos.saturating_add(PREFIX).saturating_add(rlen);
         let plausible =
             (DATA_OPCODES.contains(&opcode) || DATA_OPCODES_TOO.contains(&opcode)) && rlen <= limit;
-        if plausible && next > len && footer.is_none() {
-            // The file ends inside this record: cut short, unless whole
-            // records follow (then this one's length was damaged).
-            let Some(resume) = resync(&mut input, pos + 1, len).map_err(io)? else {
-                end.truncated = true;
-                break;
-            };
-            end.damage.push(unreadable(
-                pos,
-                resume,
-                &format!("record length damaged (opcode 0x{opcode:02x}, length {rlen})"),
-            ));
-            lost_chunk = Some(end.damage.len() - 1);
-            data_crc = None;
-            pos = resume;
-            continue;
-        }
+        // The file ends inside this record: cut short, unless whole records
+        // follow (then this one's length was damaged).
+        let cut_here = plausible && next > len && footer.is_none();
         let jumps_a_start = starts
             .range(pos + 1..next.min(data_end + 1))
             .next()
             .is_some();
-        if !plausible || next > data_end || jumps_a_start {
-            let resume = match starts.range(pos + 1..).next() {
-                Some(&s) => Some(s),
-                None => resync(&mut input, pos + 1, data_end).map_err(io)?,
+        if cut_here || !plausible || next > data_end || jumps_a_start {
+            let (resume, what) = match starts.range(pos + 1..).next() {
+                _ if cut_here => (resync(&mut input, pos + 1, len), "length"),
+                Some(&s) => (Ok(Some(s)), "framing"),
+                None => (resync(&mut input, pos + 1, data_end), "framing"),
             };
-            let to = resume.unwrap_or(data_end);
-            end.damage.push(unreadable(
-                pos,
-                to,
-                &format!("record framing damaged (opcode 0x{opcode:02x}, length {rlen})"),
-            ));
-            lost_chunk = Some(end.damage.len() - 1);
-            data_crc = None;
+            let resume = resume.map_err(io)?;
+            if resume.is_some() || !cut_here {
+                end.damage.push(unreadable(
+                    pos,
+                    resume.unwrap_or(data_end),
+                    &format!("record {what} damaged (opcode 0x{opcode:02x}, length {rlen})"),
+                ));
+                lost_chunk = Some(end.damage.len() - 1);
+                data_crc = None;
+            }
             match resume {
                 Some(s) => {
                     pos = s;
@@ -464,7 +453,7 @@ enum Parsed {
 /// before any record inside is parsed (`prevalidate_chunk_crcs`) and every
 /// length inside bounded by what the chunk can hold.
 fn parse_record(opcode: u8, body: &[u8], limit: u64) -> Result<Parsed, String> {
-    match mcap::parse_record(opcode, body).map_err(reason)? {
+    match parse_one(opcode, body)? {
         Record::Chunk { header, data } => {
             let most = data.len() as u64 * MAX_ZSTD_RATIO + 1024;
             if header.uncompressed_size > limit.min(most) {
@@ -493,18 +482,37 @@ fn parse_record(opcode: u8, body: &[u8], limit: u64) -> Result<Parsed, String> {
                         reader.notify_read(n);
                         src = &src[n..];
                     }
-                    LinearReadEvent::Record { data, opcode } => {
-                        match mcap::parse_record(opcode, data).map_err(reason)? {
-                            Record::Chunk { .. } => {}
-                            r => records.push(r.into_owned()),
-                        }
-                    }
+                    LinearReadEvent::Record { data, opcode } => match parse_one(opcode, data)? {
+                        Record::Chunk { .. } => {}
+                        r => records.push(r.into_owned()),
+                    },
                 }
             }
             Ok(Parsed::Chunk(records))
         }
         r => Ok(Parsed::One(r.into_owned())),
     }
+}
+
+/// `mcap::parse_record`, after the one check it misses: mcap 0.26 slices
+/// an attachment's body past its end (a panic) when the body is shorter
+/// than its header, two lengths and its CRC.
+fn parse_one(opcode: u8, body: &[u8]) -> Result<Record<'_>, String> {
+    if opcode == op::ATTACHMENT {
+        // log_time, create_time, then two length-prefixed strings.
+        let string_end = |at: usize| -> Option<usize> {
+            let n = u32::from_le_bytes(body.get(at..at + 4)?.try_into().ok()?);
+            at.checked_add(4)?.checked_add(n as usize)
+        };
+        let header_end = string_end(16).and_then(string_end);
+        let whole = header_end
+            .and_then(|h| h.checked_add(8 + 4))
+            .is_some_and(|n| n <= body.len());
+        if !whole {
+            return Err("the attachment is shorter than its header says".into());
+        }
+    }
+    mcap::parse_record(opcode, body).map_err(reason)
 }
 
 fn reason(e: McapError) -> String {
@@ -528,7 +536,7 @@ fn name_of_damaged(opcode: u8, body: &[u8]) -> String {
             if n >= 4 {
                 copy[n - 4..].fill(0);
             }
-            match mcap::parse_record(opcode, &copy) {
+            match parse_one(opcode, &copy) {
                 Ok(Record::Attachment { header, .. }) => format!("attachment {:?}", header.name),
                 _ => "attachment".into(),
             }
@@ -598,7 +606,7 @@ fn read_summary<R: Read + Seek>(
         else {
             return Ok(Err("the summary ends mid-record".into()));
         };
-        match mcap::parse_record(prefix[0], body) {
+        match parse_one(prefix[0], body) {
             Ok(Record::Statistics(st)) => s.stats = Some(st),
             Ok(Record::Channel(c)) => {
                 s.topics.insert(c.id, c.topic);
@@ -614,7 +622,7 @@ fn read_summary<R: Read + Seek>(
                 s.starts.insert(m.offset);
             }
             Ok(_) => {}
-            Err(e) => return Ok(Err(format!("summary record: {}", reason(e)))),
+            Err(e) => return Ok(Err(format!("summary record: {}", e))),
         }
         at = body_at + body.len();
     }
@@ -656,4 +664,24 @@ fn resync<R: Read + Seek>(
         base += (n as u64).saturating_sub(PREFIX - 1).max(1);
     }
     Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn an_attachment_shorter_than_its_header_is_an_error_not_a_panic() {
+        // log_time, create_time, name "a", media type "", a data length and
+        // two bytes: mcap 0.26's parse_record alone panics on this body.
+        let mut body = vec![0u8; 16];
+        body.extend(1u32.to_le_bytes());
+        body.push(b'a');
+        body.extend(0u32.to_le_bytes());
+        body.extend(0u64.to_le_bytes());
+        body.extend([0u8; 2]);
+        let got = super::parse_one(mcap::records::op::ATTACHMENT, &body);
+        assert!(got.is_err());
+        // With its CRC field, the same attachment parses.
+        body.extend([0u8; 2]);
+        assert!(super::parse_one(mcap::records::op::ATTACHMENT, &body).is_ok());
+    }
 }
