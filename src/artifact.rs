@@ -68,7 +68,7 @@ impl Artifact {
             }
         }
         let t: T = serde_json::from_slice(&self.bytes).map_err(|e| {
-            StageError::Failed(format!(
+            StageError::failed(format!(
                 "artifact of type {} does not decode: {e}",
                 self.type_name
             ))

@@ -393,7 +393,7 @@ fn run_one(
             .cloned()
             .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
             .unwrap_or_default();
-        Err(StageError::Failed(format!(
+        Err(StageError::failed(format!(
             "stage panicked (a bug; please report it): {msg}"
         )))
     });

@@ -224,8 +224,8 @@ pub fn run_error(summary: &RunSummary) -> Option<AppError> {
         skipped,
         summary.log.display()
     );
-    Some(match first.error {
-        Some(StageError::BadInput(_)) => AppError::BadInput(msg),
+    Some(match &first.error {
+        Some(e) if e.is_bad_input() => AppError::BadInput(msg),
         _ => AppError::Failed(msg),
     })
 }

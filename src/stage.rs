@@ -17,7 +17,7 @@ use serde::Serialize;
 use crate::artifact::Artifact;
 use crate::report::Section;
 use crate::report_ctx::ReportCtx;
-pub use crate::stage_error::StageError;
+pub use crate::stage_error::{ErrorKind, StageError};
 
 /// One named input of a stage kind.
 #[derive(Debug, Clone, Copy)]
@@ -159,7 +159,7 @@ impl<'a> Inputs<'a> {
     ) -> Result<Arc<T>, StageError> {
         match self.find(name) {
             Some(InputValue::One(a)) => a.decode::<T>(),
-            _ => Err(StageError::Failed(format!(
+            _ => Err(StageError::failed(format!(
                 "input `{name}` is not connected"
             ))),
         }
@@ -198,7 +198,7 @@ impl<'a> Inputs<'a> {
                 .iter()
                 .map(|(l, a)| Ok((l.clone(), a.decode::<T>()?)))
                 .collect(),
-            _ => Err(StageError::Failed(format!(
+            _ => Err(StageError::failed(format!(
                 "input `{name}` is not a fan-in"
             ))),
         }
@@ -359,10 +359,11 @@ impl<T: TypedStage> Stage for Adapter<T> {
         inputs: &Inputs,
         ctx: &Ctx,
     ) -> Result<Artifact, StageError> {
+        let named = |e: StageError| e.in_stage(T::KIND);
         let p: T::Params = serde_json::from_value(params.clone())
-            .map_err(|e| StageError::Failed(format!("params do not decode: {e}")))?;
-        let out = T::run(&p, inputs, ctx)?;
-        Artifact::from_value(T::OUTPUT, out).map_err(StageError::Failed)
+            .map_err(|e| named(StageError::failed(format!("params do not decode: {e}"))))?;
+        let out = T::run(&p, inputs, ctx).map_err(named)?;
+        Artifact::from_value(T::OUTPUT, out).map_err(|e| named(StageError::failed(e)))
     }
     fn series(&self, output: &Artifact) -> Vec<Series> {
         match output.decode::<T::Output>() {

@@ -38,7 +38,7 @@ fn states(p: &AdviseParams, inputs: &Inputs) -> Result<Vec<StateInput>, StageErr
     let tests = inputs.many::<ProcessedTest>("tests")?;
     let balances = inputs.many::<EnergyBalance>("balances")?;
     let statics = inputs.many::<UcsResult>("static_tests").unwrap_or_default();
-    let bad = StageError::BadInput;
+    let bad = StageError::bad_input;
     tests
         .iter()
         .map(|(label, t)| {
@@ -110,7 +110,7 @@ impl TypedStage for Advise {
     const OUTPUT: &'static str = "BlastAdvice";
     fn run(p: &AdviseParams, inputs: &Inputs, _: &Ctx) -> Result<BlastAdvice, StageError> {
         let s = states(p, inputs)?;
-        energy::advise(p, &s).map_err(|e| StageError::BadInput(e.to_string()))
+        energy::advise(p, &s).map_err(|e| StageError::bad_input(e.to_string()))
     }
     fn report(outputs: &[(String, Arc<BlastAdvice>)], _: &dyn ReportCtx) -> Vec<Section> {
         let mut blocks = Vec::new();

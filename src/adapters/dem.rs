@@ -26,9 +26,9 @@ pub use outputs::{Snapshots, WithOutputs};
 fn err(e: DemError) -> StageError {
     match e {
         DemError::Param(_) | DemError::Input { .. } | DemError::Impossible { .. } => {
-            StageError::BadInput(e.to_string())
+            StageError::bad_input(e)
         }
-        other => StageError::Failed(other.to_string()),
+        other => StageError::failed(other),
     }
 }
 
@@ -237,9 +237,9 @@ impl TypedStage for Freeze {
         }
         if let Ok(states) = inputs.many::<FreezeState>("pore_states") {
             p.path = coupling::freeze_path(states.iter().map(|(_, s)| &**s), p.start_temperature_c)
-                .map_err(|e| StageError::BadInput(format!("pore_states: {e}")))?;
+                .map_err(|e| StageError::bad_input(format!("pore_states: {e}")))?;
             p.validate()
-                .map_err(|e| StageError::BadInput(format!("the path from pore_states: {e}")))?;
+                .map_err(|e| StageError::bad_input(format!("the path from pore_states: {e}")))?;
         }
         let mut obs = RunnerObserver::new(ctx.sink, w.vtk, w.scene);
         dem::freeze(&p, &spec, &mut obs).map_err(err)
@@ -507,7 +507,7 @@ impl TypedStage for Calibrate {
                         ..p.ucs.clone()
                     };
                     let canonical = serde_json::to_value(&ucs)
-                        .map_err(|e| StageError::Failed(e.to_string()))?;
+                        .map_err(|e| StageError::failed(e.to_string()))?;
                     let (a, _hit) = ctx.memo.node(
                         Ucs::KIND,
                         Ucs::VERSION,
@@ -520,7 +520,7 @@ impl TypedStage for Calibrate {
                                 format!("trial {}: ", history.len() + 1),
                             );
                             let r = dem::ucs(&ucs, &spec, &mut obs).map_err(err)?;
-                            Artifact::from_value(Ucs::OUTPUT, r).map_err(StageError::Failed)
+                            Artifact::from_value(Ucs::OUTPUT, r).map_err(StageError::failed)
                         },
                     )?;
                     let r = a.decode::<UcsResult>()?;

@@ -30,7 +30,7 @@ impl TypedStage for Balance {
     const OUTPUT: &'static str = "EnergyBalance";
     fn run(p: &BalanceParams, inputs: &Inputs, _: &Ctx) -> Result<EnergyBalance, StageError> {
         let t = inputs.one::<ProcessedTest>("test")?;
-        energy::balance(p, &t).map_err(|e| StageError::BadInput(format!("{}: {e}", t.source)))
+        energy::balance(p, &t).map_err(|e| StageError::bad_input(format!("{}: {e}", t.source)))
     }
     fn series(b: &EnergyBalance) -> Vec<Series> {
         vec![series(
@@ -137,7 +137,7 @@ impl TypedStage for Trend {
             .into_iter()
             .map(|(l, b)| (l, (*b).clone()))
             .collect();
-        energy::trend(p, &tests).map_err(|e| StageError::BadInput(e.to_string()))
+        energy::trend(p, &tests).map_err(|e| StageError::bad_input(e.to_string()))
     }
     fn report(outputs: &[(String, Arc<EnergyTrend>)], _: &dyn ReportCtx) -> Vec<Section> {
         let mut rows = Vec::new();

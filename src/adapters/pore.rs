@@ -16,7 +16,7 @@ use crate::stage::{series, Ctx, FileParam, InputSpec, Inputs, Series, StageError
 fn bad(e: PoreError) -> StageError {
     match e {
         PoreError::Param(_) | PoreError::Parse { .. } | PoreError::Input { .. } => {
-            StageError::BadInput(e.to_string())
+            StageError::bad_input(e)
         }
     }
 }

@@ -31,7 +31,7 @@ fn static_strength(p: &RdifParams, inputs: &Inputs) -> Result<(f64, String), Sta
             let c = inputs.one::<CalibrationResult>("static_test")?;
             Ok((c.peak_stress_pa, "calibration (dem.calibrate peak)".into()))
         }
-        _ => Err(StageError::BadInput(
+        _ => Err(StageError::bad_input(
             "shpb.rdif needs a static strength: set static_strength_mpa or connect static_test"
                 .into(),
         )),
@@ -68,7 +68,7 @@ impl TypedStage for Rdif {
             .into_iter()
             .map(|(l, t)| (l, (*t).clone()))
             .collect();
-        rdif::rdif(p, &tests, sigma_s, &source).map_err(|e| StageError::BadInput(e.to_string()))
+        rdif::rdif(p, &tests, sigma_s, &source).map_err(|e| StageError::bad_input(e.to_string()))
     }
     fn report(outputs: &[(String, Arc<RdifResult>)], _: &dyn ReportCtx) -> Vec<Section> {
         vec![rdif_section(outputs)]

@@ -35,7 +35,7 @@ impl TypedStage for Import {
     fn run(p: &ImportParams, _: &Inputs, ctx: &Ctx) -> Result<BarRecord, StageError> {
         let f = &ctx.files[0];
         signal::import(p, &f.path, &f.bytes)
-            .map_err(|e| StageError::BadInput(format!("{}: {e}", f.path)))
+            .map_err(|e| StageError::bad_input(format!("{}: {e}", f.path)))
     }
     fn series(r: &BarRecord) -> Vec<Series> {
         vec![gauge_series(r)]
@@ -168,7 +168,7 @@ impl TypedStage for Process {
     ) -> Result<signal::ProcessedTest, StageError> {
         let record = record_input(inputs, "record")?;
         signal::process(p, &record)
-            .map_err(|e| StageError::BadInput(format!("{}: {e}", record.source)))
+            .map_err(|e| StageError::bad_input(format!("{}: {e}", record.source)))
     }
     fn series(t: &signal::ProcessedTest) -> Vec<Series> {
         let c = &t.curves;
@@ -364,7 +364,7 @@ impl TypedStage for Impact {
         let dem_connected = inputs.type_of("dem_specimen").is_some();
         if p.specimen_model != sim::SpecimenModel::Dem {
             if dem_connected || inputs.type_of("dem_material").is_some() {
-                return Err(StageError::BadInput(format!(
+                return Err(StageError::bad_input(format!(
                     "dem_specimen/dem_material are connected but specimen_model = \"{}\": set specimen_model = \"dem\" or disconnect them",
                     p.specimen_model.name()
                 )));
@@ -446,15 +446,15 @@ impl TypedStage for Impact {
 /// the bar simulation's failure.
 fn coupling_error(e: coupling::CouplingError) -> StageError {
     match e {
-        coupling::CouplingError::BadInput(m) => StageError::BadInput(m),
+        coupling::CouplingError::BadInput(m) => StageError::bad_input(m),
         coupling::CouplingError::Impact(e) => impact_error(e),
     }
 }
 
 fn impact_error(e: sim::ImpactError) -> StageError {
     match e {
-        sim::ImpactError::Param(_) => StageError::BadInput(e.to_string()),
-        other => StageError::Failed(other.to_string()),
+        sim::ImpactError::Param(_) => StageError::bad_input(e),
+        other => StageError::failed(other),
     }
 }
 
@@ -468,7 +468,7 @@ fn dem_impact(
     sink: &dyn crate::stage::NodeSink,
 ) -> Result<ImpactReport, StageError> {
     let spec = match inputs.type_of("dem_specimen") {
-        None => return Err(StageError::BadInput(
+        None => return Err(StageError::bad_input(
             "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
         )),
         Some("FrozenSpecimen") => Arc::new(

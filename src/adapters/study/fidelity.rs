@@ -85,7 +85,7 @@ impl TypedStage for Fidelity {
         let bar: Vec<(&str, Labelled<ProcessedTest>)> =
             BAR_SLOTS.iter().map(|s| (*s, slot(inputs, s))).collect();
         let ucs = slot::<UcsResult>(inputs, UCS_SLOT);
-        fidelity::study(p, &bar, &ucs).map_err(|e| StageError::BadInput(e.to_string()))
+        fidelity::study(p, &bar, &ucs).map_err(|e| StageError::bad_input(e.to_string()))
     }
     fn report(outputs: &[(String, Arc<FidelityStudy>)], ctx: &dyn ReportCtx) -> Vec<Section> {
         outputs

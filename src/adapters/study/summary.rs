@@ -126,7 +126,7 @@ impl TypedStage for Summary {
     type Output = StudySummary;
     const OUTPUT: &'static str = "StudySummary";
     fn run(p: &SummaryParams, inputs: &Inputs, _: &Ctx) -> Result<StudySummary, StageError> {
-        summarise(p, &read(inputs)).map_err(|e| StageError::BadInput(e.to_string()))
+        summarise(p, &read(inputs)).map_err(|e| StageError::bad_input(e.to_string()))
     }
     fn report(outputs: &[(String, Arc<StudySummary>)], ctx: &dyn ReportCtx) -> Vec<Section> {
         outputs
