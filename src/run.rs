@@ -12,7 +12,6 @@ use crate::exec::{self, ExecOptions, NodeResult, Status};
 use crate::log::{RunLogWriter, RunMeta};
 use crate::observe::LogObserver;
 use crate::pipeline::{self, DiskFiles, FileSource, Plan, Source};
-use crate::stage::StageError;
 
 /// Options of `frostrock run`.
 #[derive(Debug, Clone, Default)]

@@ -117,7 +117,13 @@ mod tests {
         assert_eq!(e.stage, Some("dem.ucs"));
         assert_eq!(e.kind, ErrorKind::Failed);
         assert!(!e.is_bad_input());
-        assert_ne!(e, StageError::bad_input("did not converge").in_stage("dem.ucs"));
-        assert_eq!(e, StageError::failed("did not converge").in_stage("dem.ucs"));
+        assert_ne!(
+            e,
+            StageError::bad_input("did not converge").in_stage("dem.ucs")
+        );
+        assert_eq!(
+            e,
+            StageError::failed("did not converge").in_stage("dem.ucs")
+        );
     }
 }

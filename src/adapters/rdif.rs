@@ -32,8 +32,7 @@ fn static_strength(p: &RdifParams, inputs: &Inputs) -> Result<(f64, String), Sta
             Ok((c.peak_stress_pa, "calibration (dem.calibrate peak)".into()))
         }
         _ => Err(StageError::bad_input(
-            "shpb.rdif needs a static strength: set static_strength_mpa or connect static_test"
-                .into(),
+            "shpb.rdif needs a static strength: set static_strength_mpa or connect static_test",
         )),
     }
 }

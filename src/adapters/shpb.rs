@@ -353,10 +353,14 @@ impl TypedStage for Impact {
             doc: "a calibration (dem.calibrate): its material replaces the DEM specimen's own",
         },
     ];
-    type Params = sim::ImpactParams;
+    type Params = coupling::DemImpactParams;
     type Output = ImpactReport;
     const OUTPUT: &'static str = "ImpactReport";
-    fn run(p: &sim::ImpactParams, inputs: &Inputs, ctx: &Ctx) -> Result<ImpactReport, StageError> {
+    fn run(
+        p: &coupling::DemImpactParams,
+        inputs: &Inputs,
+        ctx: &Ctx,
+    ) -> Result<ImpactReport, StageError> {
         let mut p = p.clone();
         if let Some(u) = inputs.optional::<frostrock_dem::UcsResult>("static_test")? {
             coupling::specimen_from_static_test(&mut p, &u).map_err(coupling_error)?;
@@ -463,13 +467,13 @@ fn impact_error(e: sim::ImpactError) -> StageError {
 /// ([`coupling::dem_impact`]). The DEM solver's phase times go to `sink`
 /// (the run log), never into the report.
 fn dem_impact(
-    p: &sim::ImpactParams,
+    p: &coupling::DemImpactParams,
     inputs: &Inputs,
     sink: &dyn crate::stage::NodeSink,
 ) -> Result<ImpactReport, StageError> {
     let spec = match inputs.type_of("dem_specimen") {
         None => return Err(StageError::bad_input(
-            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })".into(),
+            "specimen_model = \"dem\" needs the `dem_specimen` input: connect a dem.pack or dem.freeze node (inputs = { dem_specimen = \"freeze\" })",
         )),
         Some("FrozenSpecimen") => Arc::new(
             inputs

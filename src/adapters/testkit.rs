@@ -80,7 +80,7 @@ impl TypedStage for Scale {
     const OUTPUT: &'static str = "Number";
     fn run(p: &ScaleParams, inputs: &Inputs, _: &Ctx) -> Result<Number, StageError> {
         if p.fail {
-            return Err(StageError::failed("asked to fail".into()));
+            return Err(StageError::failed("asked to fail"));
         }
         Ok(Number {
             value: inputs.one::<Number>("x")?.value * p.factor,

@@ -6,9 +6,13 @@ use frostrock_params::Validate;
 use std::sync::{Arc, Mutex};
 
 use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
-use frostrock_dem::solver::{KernelChoice, PhaseTimes};
+use frostrock_dem::solver::PhaseTimes;
 use frostrock_dem::{MaterialParams, Specimen};
-use frostrock_shpb::sim::{self, ImpactError, ImpactParams, ImpactReport};
+use frostrock_shpb::sim::{self, ImpactError, ImpactParamsWith, ImpactReport};
+
+/// The `shpb.impact` params of a bar that may hold a DEM specimen: its `dem`
+/// table is the DEM crate's [`BarCouplingParams`].
+pub type DemImpactParams = ImpactParamsWith<BarCouplingParams>;
 
 use crate::DemInBar;
 
@@ -30,7 +34,7 @@ pub enum CouplingError {
 /// the DEM solver's wall-clock phase times (for the run log, not the
 /// artifact).
 pub fn dem_impact(
-    p: &ImpactParams,
+    p: &DemImpactParams,
     spec: &Specimen,
     material: &MaterialParams,
 ) -> Result<(ImpactReport, PhaseTimes), CouplingError> {
@@ -50,15 +54,7 @@ pub fn dem_impact(
             e.field, e.message
         ))
     })?;
-    let d = p.dem.clone().unwrap_or_default();
-    let bp = BarCouplingParams {
-        damping: d.damping,
-        time_step_safety: d.time_step_safety,
-        max_substeps: d.max_substeps,
-        relax_ratio: d.relax_ratio,
-        relax_steps: d.relax_steps,
-        kernel: kernel_choice(d.kernel),
-    };
+    let bp = p.dem.clone().unwrap_or_default();
     bp.validate_at("dem").map_err(|e| bad(e.to_string()))?;
     let times = Arc::new(Mutex::new(PhaseTimes::default()));
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
@@ -73,15 +69,4 @@ pub fn dem_impact(
         p.specimen.length_mm, p.specimen.diameter_mm, p.specimen.density_kg_m3, p.specimen.modulus_gpa
     ));
     Ok((r, t))
-}
-
-/// The DEM solver's kernel for the bar's `dem.kernel` name (the shpb crate
-/// spells the DEM's choices without depending on it).
-fn kernel_choice(k: sim::DemKernel) -> KernelChoice {
-    match k {
-        sim::DemKernel::Auto => KernelChoice::Auto,
-        sim::DemKernel::Scalar => KernelChoice::Scalar,
-        sim::DemKernel::Avx2 => KernelChoice::Avx2,
-        sim::DemKernel::Avx512 => KernelChoice::Avx512,
-    }
 }

@@ -13,7 +13,7 @@ pub mod dem_in_bar;
 pub mod pore_path;
 pub mod static_specimen;
 
-pub use dem_impact::{dem_impact, CouplingError};
+pub use dem_impact::{dem_impact, CouplingError, DemImpactParams};
 pub use dem_in_bar::{outcome, DemInBar};
 pub use pore_path::freeze_path;
 pub use static_specimen::specimen_from_static_test;

@@ -4,14 +4,17 @@
 
 use frostrock_dem::UcsResult;
 use frostrock_params::Validate;
-use frostrock_shpb::sim::ImpactParams;
+use frostrock_shpb::sim::ImpactParamsWith;
 
 use crate::CouplingError;
 
 /// Replace the specimen table's modulus (the 0.05–0.15 % window E, else
 /// E50), strength and strain at peak by the static test's, and check the
 /// result.
-pub fn specimen_from_static_test(p: &mut ImpactParams, u: &UcsResult) -> Result<(), CouplingError> {
+pub fn specimen_from_static_test<M: Validate>(
+    p: &mut ImpactParamsWith<M>,
+    u: &UcsResult,
+) -> Result<(), CouplingError> {
     let e = u
         .youngs_modulus_window_pa
         .or(u.youngs_modulus_50_pa)

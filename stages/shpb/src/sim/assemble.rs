@@ -6,7 +6,7 @@
 use super::bars::RunOutput;
 use super::error::ImpactError;
 use super::grid::GridBar;
-use super::params::ImpactParams;
+use super::params::ImpactParamsWith;
 use super::recorder::{anti_alias, sample};
 use super::report::{GunReport, ImpactReport, ResolutionReport};
 use crate::{BarRecord, BarSetup, SpecimenGeometry, SpecimenTruth};
@@ -29,8 +29,8 @@ pub(super) struct FinishInfo {
 }
 
 /// Sample the run onto the recorder and assemble the report.
-pub(super) fn finish(
-    params: &ImpactParams,
+pub(super) fn finish<M>(
+    params: &ImpactParamsWith<M>,
     out: RunOutput,
     eps_i: Vec<f64>,
     eps_t: Vec<f64>,

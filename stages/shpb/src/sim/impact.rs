@@ -18,7 +18,7 @@ use super::error::{ImpactError, ParamError};
 use super::grid::grid_bar;
 use super::gun::fire;
 use super::law::DamageLaw;
-use super::params::{ImpactParams, SpecimenModel};
+use super::params::{ImpactParamsWith, SpecimenModel};
 use super::recorder::{incident_gauge, transmission_gauge};
 use super::report::{GunReport, ImpactReport, ResolutionReport};
 use super::shaper::Shaper;
@@ -40,7 +40,7 @@ pub type SpecimenFactory<'a> = dyn FnMut(Coupling) -> Result<Box<dyn Specimen>, 
 
 /// Simulate one SHPB impact with a built-in specimen model (`elastic`,
 /// `lumped`, `wave`); `dem` needs [`impact_with`].
-pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
+pub fn impact<M: Validate>(params: &ImpactParamsWith<M>) -> Result<ImpactReport, ImpactError> {
     simulate(params, None)
 }
 
@@ -52,8 +52,8 @@ pub fn impact(params: &ImpactParams) -> Result<ImpactReport, ImpactError> {
 /// [`Specimen::outcome`] lands in [`ImpactReport::specimen_outcome`]; a
 /// model that reports [`Specimen::error`] stops the run with
 /// [`ImpactError::Specimen`].
-pub fn impact_with(
-    params: &ImpactParams,
+pub fn impact_with<M: Validate>(
+    params: &ImpactParamsWith<M>,
     make: &mut SpecimenFactory,
 ) -> Result<ImpactReport, ImpactError> {
     if params.specimen_model != SpecimenModel::Dem {
@@ -68,8 +68,8 @@ pub fn impact_with(
     simulate(params, Some(make))
 }
 
-fn simulate(
-    params: &ImpactParams,
+fn simulate<M: Validate>(
+    params: &ImpactParamsWith<M>,
     mut external: Option<&mut SpecimenFactory>,
 ) -> Result<ImpactReport, ImpactError> {
     params.validate()?;

@@ -29,7 +29,7 @@ pub use components::{Expansion, GunParams, RecorderParams, RodParams, ShaperPara
 pub use error::{ImpactError, ParamError};
 pub use impact::{impact, impact_with, SpecimenFactory};
 pub use outcome::{EnergySplit, FractalSummary, FragmentRow, FragmentSummary, SpecimenOutcome};
-pub use params::{DemKernel, DemParams, ImpactParams, SpecimenModel, SpecimenParams};
+pub use params::{ImpactParams, ImpactParamsWith, NoModel, SpecimenModel, SpecimenParams};
 pub use report::{GunReport, ImpactReport, ResolutionReport};
 pub use specimen::{Coupling, Faces, Specimen};
 

@@ -161,85 +161,25 @@ impl Validate for SpecimenParams {
     }
 }
 
-/// Default local damping of the DEM specimen in the bar (none: damping would
-/// attenuate the pulses the bars measure; the rock's own losses are bond
-/// breakage and friction).
-pub const DEFAULT_DEM_DAMPING: f64 = 0.0;
-/// Default safety factor on the DEM critical time step.
-pub const DEFAULT_DEM_TIME_STEP_SAFETY: f64 = 0.8;
-/// Default largest DEM substeps per bar step.
-pub const DEFAULT_DEM_MAX_SUBSTEPS: u64 = 1000;
-/// Default unbalanced-force ratio of the DEM relaxation before the impact.
-pub const DEFAULT_DEM_RELAX_RATIO: f64 = 1e-3;
-/// Default largest DEM relaxation steps before the impact.
-pub const DEFAULT_DEM_RELAX_STEPS: u64 = 5000;
-
-/// Knobs of the `dem` specimen model (the DEM crate's bar-coupling params,
-/// mirrored here as plain numbers: this crate does not depend on the DEM).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields, default)]
-pub struct DemParams {
-    /// Local damping α during the impact.
-    #[schemars(range(min = 0.0, max = 0.99))]
-    pub damping: f64,
-    /// Fraction of the critical DEM time step used.
-    #[schemars(range(min = 0.01, max = 1.0))]
-    pub time_step_safety: f64,
-    /// Largest DEM substeps per bar step.
-    #[schemars(range(min = 1, max = 1000000))]
-    pub max_substeps: u64,
-    /// Unbalanced-force ratio ending the relaxation before the impact.
-    #[schemars(range(min = 1e-8, max = 0.5))]
-    pub relax_ratio: f64,
-    /// Largest relaxation steps before the impact.
-    #[schemars(range(min = 0, max = 10000000))]
-    pub relax_steps: u64,
-    /// Kernel of the DEM solver's hot loops: `auto` (default), `scalar`,
-    /// `avx2` or `avx512` (the same bits whichever runs).
-    #[serde(skip_serializing_if = "DemKernel::is_auto")]
-    pub kernel: DemKernel,
-}
-
-/// The DEM crate's kernel choices, by name (this crate does not depend on
-/// the DEM).
+/// The knobs of no caller-supplied specimen model: the `dem` table of a
+/// bar simulated with the built-in models alone (an empty table is
+/// accepted, any key in it refused).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum DemKernel {
-    /// The fastest the CPU has.
-    #[default]
-    Auto,
-    /// One pair and one particle at a time.
-    Scalar,
-    /// The packet kernel's AVX2 build.
-    Avx2,
-    /// The packet kernel's AVX-512 build.
-    Avx512,
-}
+#[serde(deny_unknown_fields)]
+pub struct NoModel {}
 
-impl DemKernel {
-    /// True for the default, `auto` (left out of the params' JSON).
-    pub fn is_auto(&self) -> bool {
-        *self == DemKernel::Auto
-    }
-}
+impl Validate for NoModel {}
 
-impl Default for DemParams {
-    fn default() -> Self {
-        DemParams {
-            damping: DEFAULT_DEM_DAMPING,
-            time_step_safety: DEFAULT_DEM_TIME_STEP_SAFETY,
-            max_substeps: DEFAULT_DEM_MAX_SUBSTEPS,
-            relax_ratio: DEFAULT_DEM_RELAX_RATIO,
-            relax_steps: DEFAULT_DEM_RELAX_STEPS,
-            kernel: DemKernel::Auto,
-        }
-    }
-}
+/// The `shpb.impact` params of the built-in specimen models.
+pub type ImpactParams = ImpactParamsWith<NoModel>;
 
-/// Parameters of the `shpb.impact` stage.
+/// Parameters of the `shpb.impact` stage, with `M` the knobs of a
+/// caller-supplied specimen model (`specimen_model = "dem"`: the DEM crate's
+/// bar-coupling params, which the coupling crate supplies; this crate does
+/// not know the DEM, so it holds them as they are).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-pub struct ImpactParams {
+pub struct ImpactParamsWith<M> {
     /// Gauge pressure of the gun reservoir, MPa, at most `gun.max_pressure_mpa`.
     /// Ignored when `striker_velocity_m_s` is set.
     #[schemars(range(min = 0.0, max = 100.0))]
@@ -269,17 +209,15 @@ pub struct ImpactParams {
     pub recorder: RecorderParams,
     /// Numerical resolution.
     pub solver: SolverParams,
-    /// Knobs of the `dem` specimen model (damping, time_step_safety,
-    /// max_substeps, relax_ratio, relax_steps, kernel); default `None` (the DEM
-    /// defaults). Not serialised when absent, so the params of other models
-    /// keep their form.
+    /// Knobs of the `dem` specimen model (`M`); none: its defaults. Not
+    /// serialised when absent, so the params of other models keep their form.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub dem: Option<DemParams>,
+    pub dem: Option<M>,
 }
 
-impl Default for ImpactParams {
+impl<M> Default for ImpactParamsWith<M> {
     fn default() -> Self {
-        ImpactParams {
+        ImpactParamsWith {
             gas_pressure_mpa: DEFAULT_GAS_PRESSURE_MPA,
             striker_velocity_m_s: None,
             gun: GunParams::default(),
@@ -297,7 +235,7 @@ impl Default for ImpactParams {
     }
 }
 
-impl ImpactParams {
+impl<M> ImpactParamsWith<M> {
     /// Gas gauge pressure, Pa.
     pub fn gas_pressure_pa(&self) -> f64 {
         self.gas_pressure_mpa * 1e6
@@ -308,7 +246,7 @@ impl ImpactParams {
     }
 }
 
-impl Validate for ImpactParams {
+impl<M: Validate> Validate for ImpactParamsWith<M> {
     /// The gas pressure within the gun's rating (with no striker velocity
     /// given), each gauge on its bar, the peak rule of the specimen, and a
     /// shaper no wider than the incident bar.
@@ -330,6 +268,9 @@ impl Validate for ImpactParams {
         self.transmission_bar
             .gauge_on_bar(&key(at, "transmission_bar"))?;
         self.specimen.rules(&key(at, "specimen"))?;
+        if let Some(d) = &self.dem {
+            d.rules(&key(at, "dem"))?;
+        }
         if let Some(s) = &self.pulse_shaper {
             if s.diameter_mm > self.incident_bar.diameter_mm {
                 return Err(ParamError::new(
