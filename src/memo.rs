@@ -8,17 +8,27 @@ use crate::artifact::Artifact;
 use crate::cache::{node_key, Cache, KeyInput, Lookup};
 use crate::stage_error::StageError;
 
+/// What keys a sub-computation: what would key a plain node of its kind.
+pub struct SubNode<'a> {
+    /// The stage kind.
+    pub kind: &'a str,
+    /// The stage version.
+    pub version: &'a str,
+    /// The artifact type name of its output.
+    pub type_name: &'static str,
+    /// The canonical params.
+    pub params: &'a serde_json::Value,
+    /// The named input hashes.
+    pub inputs: &'a [(&'a str, &'a str)],
+}
+
 /// Access to the run's cache for sub-computations.
 pub trait Memo: Sync {
-    /// The artifact of (kind, version, canonical params, named input hashes),
+    /// The artifact of `sub` (kind, version, canonical params, named input hashes),
     /// from the cache or computed now and stored; `true` when it was a hit.
     fn node(
         &self,
-        kind: &str,
-        version: &str,
-        type_name: &'static str,
-        params: &serde_json::Value,
-        inputs: &[(&str, &str)],
+        sub: &SubNode<'_>,
         compute: &mut dyn FnMut() -> Result<Artifact, StageError>,
     ) -> Result<(Artifact, bool), StageError>;
 }
@@ -34,13 +44,16 @@ pub struct CacheMemo<'a> {
 impl Memo for CacheMemo<'_> {
     fn node(
         &self,
-        kind: &str,
-        version: &str,
-        type_name: &'static str,
-        params: &serde_json::Value,
-        inputs: &[(&str, &str)],
+        sub: &SubNode<'_>,
         compute: &mut dyn FnMut() -> Result<Artifact, StageError>,
     ) -> Result<(Artifact, bool), StageError> {
+        let SubNode {
+            kind,
+            version,
+            type_name,
+            params,
+            inputs,
+        } = *sub;
         let inputs = inputs
             .iter()
             .map(|(name, hash)| KeyInput::One(name, hash.to_string()))

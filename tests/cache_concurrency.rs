@@ -43,6 +43,11 @@ fn command(dir: &Path, args: &[&str]) -> Command {
     c
 }
 
+/// The outcome of a finished run of the binary with `args` in `dir`.
+fn run(dir: &Path, args: &[&str]) -> Outcome {
+    outcome(command(dir, args).output().unwrap())
+}
+
 /// Node id -> (cache, output hash) of a finished `run --json`, and its warnings.
 type Outcome = (BTreeMap<String, (String, String)>, Vec<String>);
 
@@ -105,13 +110,9 @@ fn temp_files(dir: &Path) -> Vec<PathBuf> {
 #[test]
 fn concurrent_writers_compute_each_entry_once_and_never_corrupt_the_cache() {
     let dir = scratch("writers");
-    let reference = outcome(
-        command(
-            &dir,
-            &["run", "p.toml", "--no-cache", "--out", "ref", "--json"],
-        )
-        .output()
-        .unwrap(),
+    let reference = run(
+        &dir,
+        &["run", "p.toml", "--no-cache", "--out", "ref", "--json"],
     );
     let distinct = misses(&reference);
     assert!(
@@ -148,15 +149,11 @@ fn concurrent_writers_compute_each_entry_once_and_never_corrupt_the_cache() {
         }
         let computed: usize = results.iter().map(misses).sum();
         assert_eq!(computed, distinct, "round {round}: every entry is computed by exactly one process (the others wait on its lock)");
-        let after = outcome(
-            command(
-                &dir,
-                &[
-                    "run", "p.toml", "--cache", &cache_arg, "--out", "after", "--json",
-                ],
-            )
-            .output()
-            .unwrap(),
+        let after = run(
+            &dir,
+            &[
+                "run", "p.toml", "--cache", &cache_arg, "--out", "after", "--json",
+            ],
         );
         assert_eq!(
             misses(&after),
@@ -180,13 +177,9 @@ fn concurrent_writers_compute_each_entry_once_and_never_corrupt_the_cache() {
 #[test]
 fn a_writer_killed_mid_run_leaves_no_entry_a_later_run_trusts() {
     let dir = scratch("killed");
-    let reference = outcome(
-        command(
-            &dir,
-            &["run", "p.toml", "--no-cache", "--out", "ref", "--json"],
-        )
-        .output()
-        .unwrap(),
+    let reference = run(
+        &dir,
+        &["run", "p.toml", "--no-cache", "--out", "ref", "--json"],
     );
     let cache = dir.join("cache").display().to_string();
     for delay_ms in [50u64, 200, 400] {
@@ -220,15 +213,11 @@ fn a_writer_killed_mid_run_leaves_no_entry_a_later_run_trusts() {
             "the surviving writer met no corrupt entry: {:?}",
             o.1
         );
-        let after = outcome(
-            command(
-                &dir,
-                &[
-                    "run", "p.toml", "--cache", &cache, "--out", "after", "--json",
-                ],
-            )
-            .output()
-            .unwrap(),
+        let after = run(
+            &dir,
+            &[
+                "run", "p.toml", "--cache", &cache, "--out", "after", "--json",
+            ],
         );
         assert_eq!(hashes(&after), hashes(&reference));
         assert!(

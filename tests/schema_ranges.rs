@@ -12,121 +12,124 @@ use frostrock::stages::Registry;
 use serde_json::{json, Value};
 
 /// Keys whose own bound is refused because a rule ties them to another
-/// field at its default: (stage kind, key, the rule).
-const TIED: &[(&str, &str, &str)] = &[
-    ("shpb.import", "incident_gauge_to_specimen_mm", "on the bar"),
+/// field at its default: (stage kind, the rule, the keys it ties).
+const TIED: &[(&str, &str, &[&str])] = &[
     (
         "shpb.import",
-        "transmission_gauge_to_specimen_mm",
         "on the bar",
+        &[
+            "incident_gauge_to_specimen_mm",
+            "transmission_gauge_to_specimen_mm",
+        ],
     ),
     (
         "shpb.process",
-        "modulus_lo_fraction",
         "below modulus_hi_fraction",
+        &["modulus_lo_fraction"],
     ),
     (
         "shpb.process",
-        "modulus_hi_fraction",
         "above modulus_lo_fraction",
+        &["modulus_hi_fraction"],
     ),
     (
         "shpb.impact",
-        "gas_pressure_mpa",
         "at most gun.max_pressure_mpa",
+        &["gas_pressure_mpa"],
     ),
     (
         "shpb.impact",
-        "gun.max_pressure_mpa",
         "at least gas_pressure_mpa",
+        &["gun.max_pressure_mpa"],
     ),
     (
         "shpb.impact",
-        "incident_bar.length_mm",
         "longer than its gauge distance",
+        &["incident_bar.length_mm", "transmission_bar.length_mm"],
     ),
     (
         "shpb.impact",
-        "transmission_bar.length_mm",
-        "longer than its gauge distance",
-    ),
-    (
-        "shpb.impact",
-        "incident_bar.gauge_to_specimen_mm",
         "inside the bar",
+        &[
+            "incident_bar.gauge_to_specimen_mm",
+            "transmission_bar.gauge_to_specimen_mm",
+        ],
     ),
     (
         "shpb.impact",
-        "transmission_bar.gauge_to_specimen_mm",
-        "inside the bar",
-    ),
-    (
-        "shpb.impact",
-        "pulse_shaper.diameter_mm",
         "at most the incident bar's",
+        &["pulse_shaper.diameter_mm"],
     ),
-    ("shpb.impact", "specimen.modulus_gpa", "the peak rule"),
-    ("shpb.impact", "specimen.strength_mpa", "the peak rule"),
-    ("shpb.impact", "specimen.strain_at_peak", "the peak rule"),
-    ("pore.invert", "t2_min_ms", "below t2_max_ms"),
+    (
+        "shpb.impact",
+        "the peak rule",
+        &[
+            "specimen.modulus_gpa",
+            "specimen.strength_mpa",
+            "specimen.strain_at_peak",
+        ],
+    ),
+    ("pore.invert", "below t2_max_ms", &["t2_min_ms"]),
     (
         "pore.freeze",
-        "film.min_nm",
         "at most the premelting max_nm",
+        &["film.min_nm"],
     ),
     (
         "pore.freeze",
-        "film.max_nm",
         "at least the premelting min_nm",
+        &["film.max_nm"],
     ),
     (
         "pore.freeze",
-        "rock.porosity",
         "holds the water content given",
+        &["rock.porosity"],
     ),
-    ("dem.pack", "radius_mm", "resolved by the particles"),
-    ("dem.pack", "height_mm", "resolved by the particles"),
-    ("dem.pack", "radius_scale", "resolved by the particles"),
-    ("dem.pack", "rock_radii_mm[0]", "min ≤ max"),
     (
         "dem.pack",
-        "rock_radii_mm[1]",
-        "min ≤ max, resolved by the particles",
+        "resolved by the particles",
+        &["radius_mm", "height_mm", "radius_scale"],
     ),
-    ("dem.pack", "water_radii_mm[0]", "min ≤ max"),
     (
         "dem.pack",
-        "water_radii_mm[1]",
+        "min ≤ max",
+        &["rock_radii_mm[0]", "water_radii_mm[0]"],
+    ),
+    (
+        "dem.pack",
         "min ≤ max, resolved by the particles",
-    ),
-    ("dem.freeze", "path[0].ice_fraction", "no ice above 0 °C"),
-    ("dem.freeze", "path[2].temperature_c", "no ice above 0 °C"),
-    ("dem.freeze", "path[3].temperature_c", "no ice above 0 °C"),
-    ("blast.advise", "rule_cut[0]", "low ≤ high"),
-    ("blast.advise", "rule_cut[1]", "low ≤ high"),
-    ("blast.advise", "rule_raise[0]", "low ≤ high"),
-    ("blast.advise", "rule_raise[1]", "low ≤ high"),
-    (
-        "study.summary",
-        "targets.incident_energy_j[0]",
-        "low ≤ high",
+        &["rock_radii_mm[1]", "water_radii_mm[1]"],
     ),
     (
-        "study.summary",
-        "targets.incident_energy_j[1]",
-        "low ≤ high",
+        "dem.freeze",
+        "no ice above 0 °C",
+        &[
+            "path[0].ice_fraction",
+            "path[2].temperature_c",
+            "path[3].temperature_c",
+        ],
     ),
-    ("study.summary", "targets.rule_cut_percent[0]", "low ≤ high"),
-    ("study.summary", "targets.rule_cut_percent[1]", "low ≤ high"),
     (
-        "study.summary",
-        "targets.rule_raise_percent[0]",
+        "blast.advise",
         "low ≤ high",
+        &[
+            "rule_cut[0]",
+            "rule_cut[1]",
+            "rule_raise[0]",
+            "rule_raise[1]",
+        ],
     ),
     (
         "study.summary",
-        "targets.rule_raise_percent[1]",
         "low ≤ high",
+        &[
+            "targets.incident_energy_j[0]",
+            "targets.incident_energy_j[1]",
+            "targets.rule_cut_percent[0]",
+            "targets.rule_cut_percent[1]",
+            "targets.rule_raise_percent[0]",
+            "targets.rule_raise_percent[1]",
+        ],
     ),
 ];
 
@@ -454,9 +457,9 @@ fn every_schema_range_is_the_check() {
                         }
                     }
                     for (b, open) in [leaf.min, leaf.max].into_iter().flatten() {
-                        let tied = TIED
-                            .iter()
-                            .any(|(k, key, _)| *k == stage.kind() && *key == leaf.key);
+                        let tied = TIED.iter().any(|(k, _, keys)| {
+                            *k == stage.kind() && keys.contains(&leaf.key.as_str())
+                        });
                         if open || tied {
                             continue;
                         }

@@ -17,4 +17,4 @@ pub use check::{check, DiskFiles, FileSource, Instance, Plan, Wire};
 pub use diag::Diagnostic;
 pub use model::{parse, PipelineDecl, Source};
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

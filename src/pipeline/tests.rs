@@ -14,7 +14,8 @@ impl FileSource for NoFiles {
     }
 }
 
-fn plan_of(text: &str) -> Result<Plan, Diagnostic> {
+/// The checked plan of a pipeline text of `test.*` stages (no files to read).
+pub(crate) fn plan_of(text: &str) -> Result<Plan, Diagnostic> {
     let source = Source {
         path: "p.toml".into(),
         text: text.into(),
@@ -29,7 +30,9 @@ fn err_of(text: &str) -> Diagnostic {
     }
 }
 
-const SWEEP: &str = r#"
+/// A sweep over two axes: a swept source, a swept label, a scaled node and a
+/// fan-in over `a`.
+pub(crate) const SWEEP: &str = r#"
 name = "t"
 [matrix]
 a = [1, 2, 3]

@@ -73,6 +73,25 @@ pub struct Plot {
     pub log_y: bool,
 }
 
+impl Plot {
+    /// A plot of `lines` on linear axes.
+    pub fn linear(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        lines: Vec<Line>,
+    ) -> Self {
+        Plot {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            lines,
+            log_x: false,
+            log_y: false,
+        }
+    }
+}
+
 /// A bar chart: one value per (series, category), grouped side by side or
 /// stacked.
 ///

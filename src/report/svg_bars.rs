@@ -9,8 +9,9 @@ use super::axis::{linear_axis, Axis};
 use super::format::fmt_num;
 use super::plot::BarChart;
 use super::svg_style::{
-    canvas, count_of, draw_header, draw_note, drawing_failed, font, px, text_width_px, truncate,
-    AxisCoord, Unplottable, GRID, HEIGHT, INK, LABEL_PT, NOTE_PT, PALETTE, SCALE, TICK_PT, WIDTH,
+    canvas, count_of, draw_header, draw_mesh, draw_note, drawing_failed, font, px, text_width_px,
+    tick_labels_px, truncate, AxisCoord, Unplottable, GRID, HEIGHT, INK, NOTE_PT, PALETTE, SCALE,
+    TICK_PT, WIDTH,
 };
 
 /// Fraction of a category's width filled by its bars.
@@ -139,11 +140,7 @@ pub(crate) fn draw(chart: &BarChart) -> Result<String, Unplottable> {
     let ya = linear_axis(lo, hi)
         .ok_or_else(|| "no data: the range of the values is too large to plot".to_string())?;
 
-    let y_ticks_px = ya
-        .labels
-        .iter()
-        .map(|l| text_width_px(l, TICK_PT))
-        .fold(0.0, f64::max);
+    let y_ticks_px = tick_labels_px(&ya);
     let y_area = (y_ticks_px + 44.0).round();
     let plot_w = WIDTH as f64 - y_area - 40.0;
     let cat_px = plot_w / n_cat as f64;
@@ -181,16 +178,12 @@ pub(crate) fn draw(chart: &BarChart) -> Result<String, Unplottable> {
             .y_label_area_size(px(y_area as i32))
             .build_cartesian_2d(AxisCoord(xa), AxisCoord(ya.clone()))
             .map_err(drawing_failed)?;
-        ctx.configure_mesh()
-            .disable_x_mesh()
-            .y_desc(chart.y_label.as_str())
-            .bold_line_style(GRID.stroke_width(SCALE))
-            .axis_style(INK.stroke_width(SCALE))
-            .set_all_tick_mark_size(px(5))
-            .label_style(font(TICK_PT).color(&INK))
-            .axis_desc_style(font(LABEL_PT).color(&INK))
-            .draw()
-            .map_err(drawing_failed)?;
+        draw_mesh(
+            ctx.configure_mesh()
+                .disable_x_mesh()
+                .y_desc(chart.y_label.as_str())
+                .bold_line_style(GRID.stroke_width(SCALE)),
+        )?;
 
         for s in 0..chart.groups.len() {
             let fill = PALETTE[s % PALETTE.len()].filled();

@@ -8,9 +8,8 @@ use super::axis::{linear_axis, log_axis, Axis};
 use super::decimate::decimate_m4;
 use super::plot::{LineStyle, Plot};
 use super::svg_style::{
-    canvas, count_of, draw_header, draw_note, drawing_failed, font, legend_corner, px,
-    text_width_px, AxisCoord, Unplottable, GRID, GRID_MINOR, INK, LABEL_PT, PALETTE, SCALE,
-    TICK_PT,
+    canvas, count_of, draw_header, draw_mesh, draw_note, drawing_failed, font, legend_corner, px,
+    tick_labels_px, AxisCoord, Unplottable, GRID, GRID_MINOR, INK, PALETTE, SCALE, TICK_PT,
 };
 
 /// Most markers drawn for one [`LineStyle::LineAndPoints`] series.
@@ -115,11 +114,7 @@ pub(crate) fn draw(plot: &Plot) -> Result<String, Unplottable> {
     let mut svg = String::new();
     {
         let root = canvas(&mut svg)?;
-        let y_ticks_px = ya
-            .labels
-            .iter()
-            .map(|l| text_width_px(l, TICK_PT))
-            .fold(0.0, f64::max);
+        let y_ticks_px = tick_labels_px(&ya);
         let header = draw_header(&root, &plot.title, &[])?;
         let (_, body) = root.split_vertically(px(header as i32 - 14));
         let mut chart = ChartBuilder::on(&body)
@@ -130,18 +125,14 @@ pub(crate) fn draw(plot: &Plot) -> Result<String, Unplottable> {
             .y_label_area_size(px((y_ticks_px + 44.0).round() as i32))
             .build_cartesian_2d(AxisCoord(xa.clone()), AxisCoord(ya.clone()))
             .map_err(drawing_failed)?;
-        chart
-            .configure_mesh()
-            .x_desc(plot.x_label.as_str())
-            .y_desc(plot.y_label.as_str())
-            .bold_line_style(GRID.stroke_width(SCALE))
-            .light_line_style(GRID_MINOR.stroke_width(SCALE))
-            .axis_style(INK.stroke_width(SCALE))
-            .set_all_tick_mark_size(px(5))
-            .label_style(font(TICK_PT).color(&INK))
-            .axis_desc_style(font(LABEL_PT).color(&INK))
-            .draw()
-            .map_err(drawing_failed)?;
+        draw_mesh(
+            chart
+                .configure_mesh()
+                .x_desc(plot.x_label.as_str())
+                .y_desc(plot.y_label.as_str())
+                .bold_line_style(GRID.stroke_width(SCALE))
+                .light_line_style(GRID_MINOR.stroke_width(SCALE)),
+        )?;
 
         let (xr, _) = chart.plotting_area().get_pixel_range();
         let columns = ((xr.end - xr.start) / COLUMN_PX).max(1) as usize;

@@ -7,6 +7,7 @@
 
 use std::ops::Range;
 
+use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -123,6 +124,26 @@ pub(crate) fn drawing_failed<E: std::fmt::Debug>(e: E) -> Unplottable {
 /// Estimated width in px of `text` at plotters font size `pt`.
 pub(crate) fn text_width_px(text: &str, pt: f64) -> f64 {
     text.chars().count() as f64 * pt / 1.24 * 0.6
+}
+
+/// Width in px of the widest tick label of `axis`.
+pub(crate) fn tick_labels_px(axis: &Axis) -> f64 {
+    axis.labels
+        .iter()
+        .map(|l| text_width_px(l, TICK_PT))
+        .fold(0.0, f64::max)
+}
+
+/// Gives a mesh the axis, tick and label style every figure shares, and draws it.
+pub(crate) fn draw_mesh(
+    mesh: &mut MeshStyle<'_, '_, AxisCoord, AxisCoord, SVGBackend<'_>>,
+) -> Result<(), Unplottable> {
+    mesh.axis_style(INK.stroke_width(SCALE))
+        .set_all_tick_mark_size(px(5))
+        .label_style(font(TICK_PT).color(&INK))
+        .axis_desc_style(font(LABEL_PT).color(&INK))
+        .draw()
+        .map_err(drawing_failed)
 }
 
 /// Shortens `text` to at most `max_chars` characters by replacing its

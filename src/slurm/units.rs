@@ -153,32 +153,17 @@ mod tests {
     use super::*;
     use crate::slurm::testplan::plan_of;
 
-    const SWEEP: &str = r#"
-name = "t"
-[matrix]
-a = [1, 2, 3]
-b = ["x", "y"]
-[node.src]
-stage = "test.const"
-value = "$a"
-[node.lab]
-stage = "test.const"
-value = 5
-label = "case-$b"
-[node.base]
+    /// The pipeline tests' sweep with an un-swept branch: `base` and `after`.
+    fn sweep() -> String {
+        let branch = r#"[node.base]
 stage = "test.const"
 value = 1
-[node.twice]
-stage = "test.scale"
-inputs = { x = "src" }
-factor = 2
-[node.total]
-stage = "test.sum"
-inputs = { xs = { from = "twice", over = ["a"] } }
 [node.after]
 stage = "test.scale"
 inputs = { x = "base" }
 "#;
+        format!("{}{branch}", crate::pipeline::tests::SWEEP)
+    }
 
     fn ids(plan: &Plan, list: &[usize]) -> Vec<String> {
         list.iter().map(|&i| plan.instances[i].id.clone()).collect()
@@ -186,7 +171,7 @@ inputs = { x = "base" }
 
     #[test]
     fn one_unit_per_combination_of_the_swept_axes_with_shared_upstream_in_each() {
-        let p = plan_of(SWEEP);
+        let p = plan_of(&sweep());
         let s = split(&p);
         assert_eq!(s.units.len(), 6, "axes a (3 values) and b (2 values)");
         assert_eq!(ids(&p, &s.fan_in), ["total"]);
@@ -200,7 +185,7 @@ inputs = { x = "base" }
         );
         assert_eq!(
             ids(&p, &u.instances),
-            ["src[a=2]", "lab[b=y]", "base", "twice[a=2]", "after"]
+            ["src[a=2]", "lab[b=y]", "twice[a=2]", "base", "after"]
         );
         // Every off-fan-in instance is in some unit; the un-swept ones in all.
         let all: BTreeSet<usize> = s
@@ -230,15 +215,15 @@ inputs = { x = "base" }
 
     #[test]
     fn the_plan_hash_follows_params_but_not_comments() {
-        let h = plan_hash(&plan_of(SWEEP));
-        assert_eq!(h, plan_hash(&plan_of(&format!("# a comment\n{SWEEP}"))));
+        let h = plan_hash(&plan_of(&sweep()));
+        assert_eq!(h, plan_hash(&plan_of(&format!("# a comment\n{}", sweep()))));
         assert_ne!(
             h,
-            plan_hash(&plan_of(&SWEEP.replace("factor = 2", "factor = 3")))
+            plan_hash(&plan_of(&sweep().replace("factor = 2", "factor = 3")))
         );
         assert_ne!(
             h,
-            plan_hash(&plan_of(&SWEEP.replace("a = [1, 2, 3]", "a = [1, 2, 4]")))
+            plan_hash(&plan_of(&sweep().replace("a = [1, 2, 3]", "a = [1, 2, 4]")))
         );
     }
 }

@@ -17,6 +17,7 @@ use frostrock_pore::FreezeState;
 
 use super::notes_block;
 use crate::artifact::Artifact;
+use crate::memo::SubNode;
 use crate::report::{Block, Figure, Line, LineStyle, Plot, Section, Table};
 use crate::report_ctx::ReportCtx;
 use crate::stage::{series, Ctx, InputSpec, Inputs, Series, StageError, TypedStage};
@@ -69,6 +70,17 @@ pub(crate) use dem_solver_version;
 
 /// Version of every stage that runs the solver.
 const SOLVER_VERSION: &str = dem_solver_version!();
+
+/// The required `specimen` input (one packed or frozen specimen), `doc` its use.
+const fn specimen_input_spec(doc: &'static str) -> InputSpec {
+    InputSpec {
+        name: "specimen",
+        types: SPECIMEN_TYPES,
+        many: false,
+        optional: false,
+        doc,
+    }
+}
 
 /// The optional `material` input of `dem.freeze` and `dem.ucs`.
 const MATERIAL_INPUT: InputSpec = InputSpec {
@@ -330,13 +342,7 @@ impl TypedStage for Ucs {
     const VERSION: &'static str = SOLVER_VERSION;
     const ABOUT: &'static str = "uniaxial compression of a DEM specimen between platens at a constant strain rate (quasi-static check, E, ν, peak, cracks)";
     const INPUTS: &'static [InputSpec] = &[
-        InputSpec {
-            name: "specimen",
-            types: SPECIMEN_TYPES,
-            many: false,
-            optional: false,
-            doc: "a packed or frozen specimen",
-        },
+        specimen_input_spec("a packed or frozen specimen"),
         MATERIAL_INPUT,
     ];
     type Params = WithOutputs<UcsParams>;
@@ -435,14 +441,12 @@ fn ucs_section(heading: &str, outputs: &[(String, Arc<UcsResult>)]) -> Vec<Secti
     blocks.push(Block::Figure {
         file_stem: "ucs-stress-strain".into(),
         caption: "DEM uniaxial stress against axial strain".into(),
-        figure: Figure::Plot(Plot {
-            title: "Uniaxial compression".into(),
-            x_label: "axial strain (%)".into(),
-            y_label: "axial stress (MPa)".into(),
+        figure: Figure::Plot(Plot::linear(
+            "Uniaxial compression",
+            "axial strain (%)",
+            "axial stress (MPa)",
             lines,
-            log_x: false,
-            log_y: false,
-        }),
+        )),
     });
     blocks.extend(notes_block(outputs.iter().map(|(id, r)| (id, &r.notes))));
     vec![Section {
@@ -459,13 +463,7 @@ impl TypedStage for Calibrate {
     const VERSION: &'static str = SOLVER_VERSION;
     const ABOUT: &'static str = "find bond moduli and strengths that reproduce a target peak strength and E, or the water weakening factor that reproduces a target peak (secant iteration; each trial a cached dem.ucs run)";
     const INPUTS: &'static [InputSpec] = &[
-        InputSpec {
-            name: "specimen",
-            types: SPECIMEN_TYPES,
-            many: false,
-            optional: false,
-            doc: "the packed or frozen specimen to calibrate on",
-        },
+        specimen_input_spec("the packed or frozen specimen to calibrate on"),
         InputSpec {
             name: "material",
             types: &["CalibrationResult"],
@@ -509,11 +507,13 @@ impl TypedStage for Calibrate {
                     let canonical = serde_json::to_value(&ucs)
                         .map_err(|e| StageError::Failed(e.to_string()))?;
                     let (a, _hit) = ctx.memo.node(
-                        Ucs::KIND,
-                        Ucs::VERSION,
-                        Ucs::OUTPUT,
-                        &canonical,
-                        &[("specimen", &spec_hash)],
+                        &SubNode {
+                            kind: Ucs::KIND,
+                            version: Ucs::VERSION,
+                            type_name: Ucs::OUTPUT,
+                            params: &canonical,
+                            inputs: &[("specimen", &spec_hash)],
+                        },
                         &mut || {
                             let mut obs = RunnerObserver::progress_only(
                                 ctx.sink,

@@ -97,14 +97,12 @@ impl TypedStage for Balance {
         blocks.push(Block::Figure {
             file_stem: "energy-time".into(),
             caption: "Running incident (dashed) and absorbed (solid) energy".into(),
-            figure: Figure::Plot(Plot {
-                title: "Energy over the pulse".into(),
-                x_label: "time from window start (µs)".into(),
-                y_label: "energy (J)".into(),
+            figure: Figure::Plot(Plot::linear(
+                "Energy over the pulse",
+                "time from window start (µs)",
+                "energy (J)",
                 lines,
-                log_x: false,
-                log_y: false,
-            }),
+            )),
         });
         vec![Section {
             heading: "Energy balance".into(),
@@ -197,14 +195,12 @@ impl TypedStage for Trend {
                 caption: format!(
                     "Reflected, transmitted and absorbed energy against incident energy ({id})"
                 ),
-                figure: Figure::Plot(Plot {
-                    title: format!("Energy against incident energy, {id}"),
-                    x_label: "E_i (J)".into(),
-                    y_label: "energy (J)".into(),
+                figure: Figure::Plot(Plot::linear(
+                    format!("Energy against incident energy, {id}"),
+                    "E_i (J)",
+                    "energy (J)",
                     lines,
-                    log_x: false,
-                    log_y: false,
-                }),
+                )),
             });
             if !t.notes.is_empty() {
                 blocks.push(Block::Text(

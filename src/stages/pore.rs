@@ -446,14 +446,12 @@ impl TypedStage for Curve {
             Block::Figure {
                 file_stem: "unfrozen-water".into(),
                 caption: "Predicted unfrozen water content against temperature".into(),
-                figure: Figure::Plot(Plot {
-                    title: "Unfrozen water".into(),
-                    x_label: "temperature (°C)".into(),
-                    y_label: "unfrozen water, volumetric (%)".into(),
+                figure: Figure::Plot(Plot::linear(
+                    "Unfrozen water",
+                    "temperature (°C)",
+                    "unfrozen water, volumetric (%)",
                     lines,
-                    log_x: false,
-                    log_y: false,
-                }),
+                )),
             },
         );
         vec![Section {

@@ -158,14 +158,12 @@ pub fn rdif_section(outputs: &[(String, Arc<RdifResult>)]) -> Section {
         file_stem: "rdif".into(),
         caption: "Dynamic increase factor against strain rate, tests (points) and fits (dashed)"
             .into(),
-        figure: Figure::Plot(Plot {
-            title: "RDIF against strain rate".into(),
-            x_label: "strain rate (1/s)".into(),
-            y_label: "RDIF = σ_d/σ_s".into(),
+        figure: Figure::Plot(Plot::linear(
+            "RDIF against strain rate",
+            "strain rate (1/s)",
+            "RDIF = σ_d/σ_s",
             lines,
-            log_x: false,
-            log_y: false,
-        }),
+        )),
     });
     Section {
         heading: "Dynamic increase factor".into(),

@@ -104,11 +104,11 @@ pub fn records_section(heading: &str, outputs: &[(String, Arc<BarRecord>)]) -> V
         blocks.push(Block::Figure {
             file_stem: format!("gauges-{id}"),
             caption: format!("Gauge signals of {id}"),
-            figure: Figure::Plot(Plot {
-                title: format!("Gauge strains, {id}"),
-                x_label: "time (µs)".into(),
-                y_label: "strain (compression +)".into(),
-                lines: vec![
+            figure: Figure::Plot(Plot::linear(
+                format!("Gauge strains, {id}"),
+                "time (µs)",
+                "strain (compression +)",
+                vec![
                     Line::new(
                         "incident gauge",
                         t.clone(),
@@ -122,9 +122,7 @@ pub fn records_section(heading: &str, outputs: &[(String, Arc<BarRecord>)]) -> V
                         LineStyle::Line,
                     ),
                 ],
-                log_x: false,
-                log_y: false,
-            }),
+            )),
         });
     }
     vec![Section {
@@ -245,14 +243,7 @@ impl TypedStage for Process {
         let mut blocks = vec![Block::Table(Table::keyed(rows))];
         blocks.extend(notes_block(outputs.iter().map(|(id, t)| (id, &t.notes))));
         let plot = |title: &str, x: &str, y: &str, lines: Vec<Line>| {
-            Figure::Plot(Plot {
-                title: title.into(),
-                x_label: x.into(),
-                y_label: y.into(),
-                lines,
-                log_x: false,
-                log_y: false,
-            })
+            Figure::Plot(Plot::linear(title, x, y, lines))
         };
         let mut ss = Vec::new();
         let mut rate = Vec::new();

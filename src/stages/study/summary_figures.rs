@@ -8,14 +8,7 @@ fn plot(stem: &str, title: &str, x: &str, y: &str, lines: Vec<Line>) -> Block {
     Block::Figure {
         file_stem: stem.into(),
         caption: title.into(),
-        figure: Figure::Plot(Plot {
-            title: title.into(),
-            x_label: x.into(),
-            y_label: y.into(),
-            lines,
-            log_x: false,
-            log_y: false,
-        }),
+        figure: Figure::Plot(Plot::linear(title, x, y, lines)),
     }
 }
 

@@ -5,7 +5,7 @@
 
 use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
 use frostrock_dem::{pack, ucs, MaterialParams, PackParams, PairKind, Specimen, UcsParams};
-use frostrock_energy::{wave_energy_j, IntegrationRule};
+use frostrock_energy::{wave_energy_j, IntegrationRule, WaveBar};
 use frostrock_shpb::sim::{self, ImpactParams, ImpactReport, SpecimenModel};
 
 use frostrock_coupling::DemInBar;
@@ -149,14 +149,7 @@ fn the_bar_energy_balance_equals_the_face_work_and_its_split() {
     let s = &r.record.setup;
     let dt = r.record.sample_interval_s;
     let en = |eps: &[f64], b: &frostrock_shpb::BarProps| {
-        wave_energy_j(
-            eps,
-            dt,
-            b.area_m2(),
-            b.modulus_pa,
-            b.wave_speed_m_s(),
-            IntegrationRule::Trapezoid,
-        )
+        wave_energy_j(eps, dt, WaveBar::of(b), IntegrationRule::Trapezoid)
     };
     let ei = en(&r.record.incident_strain[inc], &s.incident);
     let er = en(&r.record.incident_strain[refl], &s.incident);

@@ -52,6 +52,28 @@ pub struct PackReport {
     pub steps: u64,
 }
 
+impl PackReport {
+    /// The report of a specimen laid out by hand rather than packed:
+    /// `rock_count` rock particles and `rock_bonds` rock-rock bonds, no
+    /// water, no porosity counted, no floaters, overlap or packing stress,
+    /// the radii as given and no packing steps.
+    pub fn unpacked(rock_count: u64, rock_bonds: u64) -> Self {
+        PackReport {
+            rock_count,
+            water_count: 0,
+            bond_counts: [rock_bonds, 0, 0],
+            porosity: 0.0,
+            coordination_number: 2.0 * rock_bonds as f64 / rock_count as f64,
+            floater_count: 0,
+            largest_overlap_m: 0.0,
+            largest_overlap_ratio: 0.0,
+            isotropic_stress_pa: 0.0,
+            radius_scale: 1.0,
+            steps: 0,
+        }
+    }
+}
+
 /// A packed, bonded specimen.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Specimen {

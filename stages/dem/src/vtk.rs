@@ -10,6 +10,7 @@ use crate::observer::Snapshot;
 use crate::particles::Phase;
 use crate::solver::bonds::BondStatus;
 use crate::solver::Crack;
+use crate::vec3::Vec3;
 use std::fmt::Write;
 
 /// Particles as a POLYDATA of vertices with point data
@@ -17,19 +18,8 @@ use std::fmt::Write;
 pub fn particles_vtk(snap: &Snapshot, title: &str) -> String {
     let p = snap.particles;
     let n = p.len();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double",
-        one_line(title)
-    );
-    for x in &p.position_m {
-        let _ = writeln!(s, "{:e} {:e} {:e}", x.x, x.y, x.z);
-    }
-    let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
-    for i in 0..n {
-        let _ = writeln!(s, "1 {i}");
-    }
+    let mut s = polydata_points(title, p.position_m.iter());
+    write_vertices(&mut s, n);
     let _ = writeln!(
         s,
         "POINT_DATA {n}\nSCALARS radius_m double 1\nLOOKUP_TABLE default"
@@ -66,17 +56,8 @@ pub fn particles_vtk(snap: &Snapshot, title: &str) -> String {
 /// (0 intact, 1 broken in tension, 2 broken in shear) and `normal_force_n`.
 pub fn bonds_vtk(snap: &Snapshot, title: &str) -> String {
     let p = snap.particles;
-    let n = p.len();
     let m = snap.bonds.len();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double",
-        one_line(title)
-    );
-    for x in &p.position_m {
-        let _ = writeln!(s, "{:e} {:e} {:e}", x.x, x.y, x.z);
-    }
+    let mut s = polydata_points(title, p.position_m.iter());
     let _ = writeln!(s, "LINES {m} {}", 3 * m);
     for b in snap.bonds {
         let _ = writeln!(s, "2 {} {}", b.ends[0], b.ends[1]);
@@ -98,23 +79,8 @@ pub fn bonds_vtk(snap: &Snapshot, title: &str) -> String {
 /// Cracks as points with point data `status` (1 tensile, 2 shear), `time_s` and the `normal`.
 pub fn cracks_vtk(cracks: &[Crack], title: &str) -> String {
     let n = cracks.len();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double",
-        one_line(title)
-    );
-    for c in cracks {
-        let _ = writeln!(
-            s,
-            "{:e} {:e} {:e}",
-            c.position_m.x, c.position_m.y, c.position_m.z
-        );
-    }
-    let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
-    for i in 0..n {
-        let _ = writeln!(s, "1 {i}");
-    }
+    let mut s = polydata_points(title, cracks.iter().map(|c| &c.position_m));
+    write_vertices(&mut s, n);
     let _ = writeln!(
         s,
         "POINT_DATA {n}\nSCALARS status int 1\nLOOKUP_TABLE default"
@@ -131,6 +97,29 @@ pub fn cracks_vtk(cracks: &[Crack], title: &str) -> String {
         let _ = writeln!(s, "{:e} {:e} {:e}", c.normal.x, c.normal.y, c.normal.z);
     }
     s
+}
+
+/// The header of a POLYDATA file titled `title` and its `POINTS`.
+fn polydata_points<'a>(title: &str, points: impl ExactSizeIterator<Item = &'a Vec3>) -> String {
+    let n = points.len();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double",
+        one_line(title)
+    );
+    for x in points {
+        let _ = writeln!(s, "{:e} {:e} {:e}", x.x, x.y, x.z);
+    }
+    s
+}
+
+/// One `VERTICES` cell for each of the `n` points.
+fn write_vertices(s: &mut String, n: usize) {
+    let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
+    for i in 0..n {
+        let _ = writeln!(s, "1 {i}");
+    }
 }
 
 fn status_code(s: BondStatus) -> u8 {

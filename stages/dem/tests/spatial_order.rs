@@ -6,22 +6,6 @@ use frostrock_dem::solver::bonds::BondRecord;
 use frostrock_dem::solver::{Solver, SolverConfig};
 use frostrock_dem::{Cylinder, MaterialParams, PackReport, ParticleSet, Phase, Specimen, Vec3};
 
-fn report() -> PackReport {
-    PackReport {
-        rock_count: 2,
-        water_count: 0,
-        bond_counts: [1, 0, 0],
-        porosity: 0.0,
-        coordination_number: 1.0,
-        floater_count: 0,
-        largest_overlap_m: 0.0,
-        largest_overlap_ratio: 0.0,
-        isotropic_stress_pa: 0.0,
-        radius_scale: 1.0,
-        steps: 0,
-    }
-}
-
 /// Force and torque on each particle after one step of `spec`'s state.
 fn loads(spec: &Specimen) -> Vec<(Vec3, Vec3)> {
     let mut cfg = SolverConfig::for_particles(&spec.particles);
@@ -104,7 +88,7 @@ fn a_loaded_bond_with_swapped_ends_gives_the_same_loads() {
         ice_fraction: 0.0,
         temperature_c: 20.0,
         saturation: 0.0,
-        report: report(),
+        report: PackReport::unpacked(2, 1),
         notes: Vec::new(),
     };
     let sorted = spec.clone().spatially_sorted();

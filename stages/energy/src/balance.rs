@@ -2,7 +2,7 @@
 //! one processed test.
 
 use crate::error::EnergyError;
-use crate::integral::{cumulative_energy_j, IntegrationRule};
+use crate::integral::{cumulative_energy_j, IntegrationRule, WaveBar};
 use crate::params::{BalanceParams, BalanceWindow};
 use frostrock_params::Validate;
 use frostrock_shpb::signal::ProcessedTest;
@@ -106,16 +106,7 @@ pub fn balance(params: &BalanceParams, test: &ProcessedTest) -> Result<EnergyBal
         }
     };
     let rule = params.rule;
-    let run = |x: &[f64], b: &BarProps| {
-        cumulative_energy_j(
-            &x[..end],
-            dt,
-            b.area_m2(),
-            b.modulus_pa,
-            b.wave_speed_m_s(),
-            rule,
-        )
-    };
+    let run = |x: &[f64], b: &BarProps| cumulative_energy_j(&x[..end], dt, WaveBar::of(b), rule);
     let ci = run(&p.incident_strain, bi);
     let cr = run(&p.reflected_strain, bi);
     let ct = run(&p.transmitted_strain, bt);

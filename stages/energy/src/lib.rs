@@ -21,7 +21,7 @@ pub use advise::{advise, AdviseParams, BlastAdvice, DemandModel, StateAdvice, St
 pub use balance::{balance, EnergyBalance};
 pub use error::{EnergyError, ParamError};
 pub use frostrock_params::Validate;
-pub use integral::{cumulative_energy_j, wave_energy_j, IntegrationRule};
+pub use integral::{cumulative_energy_j, wave_energy_j, IntegrationRule, WaveBar};
 pub use params::{BalanceParams, BalanceWindow, TrendParams};
 pub use to_peak::energy_to_peak;
 pub use trend::{trend, EnergyTrend, LineFit, TrendPoint};

@@ -29,13 +29,7 @@ const RHO_S: f64 = 2500.0;
 const D_S: f64 = 0.015;
 
 fn bar() -> BarProps {
-    BarProps {
-        modulus_pa: 210e9,
-        density_kg_m3: 7800.0,
-        diameter_m: 0.02,
-        poisson_ratio: 0.29,
-        length_m: 3.0,
-    }
+    BarProps::steel(0.02, 3.0)
 }
 
 /// Face incident strain: raised-cosine rise 20 µs, plateau 100 µs, fall 20 µs.

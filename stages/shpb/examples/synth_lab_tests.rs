@@ -64,13 +64,7 @@ struct Specimen {
 }
 
 fn bar() -> BarProps {
-    BarProps {
-        modulus_pa: 210e9,
-        density_kg_m3: 7800.0,
-        diameter_m: 0.02,
-        poisson_ratio: 0.29,
-        length_m: 2.1,
-    }
+    BarProps::steel(0.02, 2.1)
 }
 
 /// Damage of a spring at compressive strain `e`: 0 up to the onset `e0`,

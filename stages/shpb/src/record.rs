@@ -23,6 +23,17 @@ pub struct BarProps {
 }
 
 impl BarProps {
+    /// A steel bar (E0 = 210 GPa, ρ = 7800 kg/m³, ν = 0.29) of diameter
+    /// `diameter_m` and length `length_m`, m.
+    pub fn steel(diameter_m: f64, length_m: f64) -> Self {
+        BarProps {
+            modulus_pa: 210e9,
+            density_kg_m3: 7800.0,
+            diameter_m,
+            poisson_ratio: 0.29,
+            length_m,
+        }
+    }
     /// One-dimensional wave speed C0 = sqrt(E0/ρ), m/s.
     pub fn wave_speed_m_s(&self) -> f64 {
         (self.modulus_pa / self.density_kg_m3).sqrt()

@@ -5,13 +5,7 @@ use frostrock_shpb::signal::{process, ProcessError, ProcessParams};
 use frostrock_shpb::{BarProps, BarRecord, BarSetup, SpecimenGeometry};
 
 fn record(incident: Vec<f64>, transmitted: Vec<f64>) -> BarRecord {
-    let bar = BarProps {
-        modulus_pa: 210e9,
-        density_kg_m3: 7800.0,
-        diameter_m: 0.02,
-        poisson_ratio: 0.29,
-        length_m: 2.0,
-    };
+    let bar = BarProps::steel(0.02, 2.0);
     BarRecord {
         source: "test".into(),
         sample_interval_s: 1e-7,

@@ -12,6 +12,7 @@ use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;
 
 use super::test_rng::Lcg;
+use super::test_scenes::free_particles;
 
 /// An n³ cubic lattice (spacing `a`) of rock particles of radius 0.95-0.97 r,
 /// positions jittered by ±0.025 r so that the chains bend under load (with
@@ -77,6 +78,15 @@ fn platens(p: &ParticleSet) -> Vec<Wall> {
 fn relative_residual(s: &Solver) -> f64 {
     let d = s.state.dissipation();
     d.residual_j(&s.state.energy()).abs() / d.input_j().abs().max(1e-300)
+}
+
+/// A solver of free particles `p` (no bonds, no walls, the default
+/// material) with the given damping and time-step safety factor.
+fn free_solver(p: ParticleSet, damping: f64, time_step_safety: f64) -> Solver {
+    let mut cfg = SolverConfig::for_particles(&p);
+    cfg.damping = damping;
+    cfg.time_step_safety = time_step_safety;
+    free_particles(p, cfg)
 }
 
 #[test]
@@ -146,18 +156,7 @@ fn oblique_frictional_collision_closes_the_energy_balance() {
     );
     p.velocity_m_per_s[1] = Vec3::new(-1.0, -0.1, 0.05);
     p.angular_velocity_rad_per_s[0] = Vec3::new(0.0, 0.0, 3000.0);
-    let mut cfg = SolverConfig::for_particles(&p);
-    cfg.damping = 0.0;
-    cfg.time_step_safety = 0.1;
-    let mut s = Solver::new(
-        p,
-        Vec::new(),
-        Vec::new(),
-        MaterialParams::default(),
-        0.0,
-        cfg,
-    )
-    .unwrap();
+    let mut s = free_solver(p, 0.0, 0.1);
     let e0 = s.state.energy().total_j();
     let mut touched = false;
     for _ in 0..20_000 {
@@ -196,18 +195,7 @@ fn damped_frictional_gas_closes_the_energy_balance() {
         p.velocity_m_per_s[i] = Vec3::new(u(), u(), u()) * 0.5;
         p.angular_velocity_rad_per_s[i] = Vec3::new(u(), u(), u()) * 500.0;
     }
-    let mut cfg = SolverConfig::for_particles(&p);
-    cfg.damping = 0.3;
-    cfg.time_step_safety = 0.2;
-    let mut s = Solver::new(
-        p,
-        Vec::new(),
-        Vec::new(),
-        MaterialParams::default(),
-        0.0,
-        cfg,
-    )
-    .unwrap();
+    let mut s = free_solver(p, 0.3, 0.2);
     let mut worst: f64 = 0.0;
     for k in 0..10_000 {
         s.step().unwrap();

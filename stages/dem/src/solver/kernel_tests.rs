@@ -10,8 +10,7 @@ use super::kernel::{Kernel, KernelChoice};
 use super::prefetch_choice::{PrefetchChoice, TRIAL_STEPS, WARM_STEPS};
 use super::simd::{ChunkLive, Packet, PREFETCH_MIN_PARTICLES};
 use super::step::Solver;
-use super::test_scenes::bonded_lattice;
-use crate::material::MaterialParams;
+use super::test_scenes::{bonded_lattice, free_particles};
 use crate::particles::{ParticleSet, Phase};
 use crate::vec3::Vec3;
 
@@ -165,15 +164,7 @@ fn head_on_pairs_touch_at_the_step_a_rescan_finds() {
             }
         }
         let cfg = SolverConfig::for_particles(&p);
-        Solver::new(
-            p,
-            Vec::new(),
-            Vec::new(),
-            MaterialParams::default(),
-            0.0,
-            cfg,
-        )
-        .unwrap()
+        free_particles(p, cfg)
     };
     let (mut kept, mut fresh) = (scene(), scene());
     let mut first_touch = [None; 12];

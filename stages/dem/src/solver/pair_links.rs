@@ -4,7 +4,7 @@
 //! of [`super::pairs`]).
 
 use super::bonds::{BondRecord, BondStatus};
-use super::par::STEP_CHUNK;
+use super::par::{prefix_counts, STEP_CHUNK};
 use super::side_out::SideOut;
 use crate::vec3::Vec3;
 
@@ -67,16 +67,8 @@ impl PairLinks {
                 bond_of[k] = b as u32;
             }
         }
-        let mut first_start = vec![0u32; n + 1];
-        let mut second_start = vec![0u32; n + 1];
-        for p in pairs {
-            first_start[p[0] as usize + 1] += 1;
-            second_start[p[1] as usize + 1] += 1;
-        }
-        for i in 0..n {
-            first_start[i + 1] += first_start[i];
-            second_start[i + 1] += second_start[i];
-        }
+        let first_start = prefix_counts(n, pairs.iter().map(|p| p[0]));
+        let second_start = prefix_counts(n, pairs.iter().map(|p| p[1]));
         let mut chunk_particle = vec![0u32];
         let mut last = 0u32;
         for i in 0..n {

@@ -35,6 +35,20 @@ pub fn det_max<F: Fn(usize) -> f64 + Sync>(n: usize, f: F) -> f64 {
         .reduce(|| 0.0, f64::max)
 }
 
+/// Offsets of a compressed row layout over `n` particles: `start[i]` is
+/// how many of `particles` are below `i`, so particle `i` owns
+/// `start[i]..start[i+1]` (length n + 1).
+pub fn prefix_counts(n: usize, particles: impl Iterator<Item = u32>) -> Vec<u32> {
+    let mut start = vec![0u32; n + 1];
+    for i in particles {
+        start[i as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    start
+}
+
 /// Compressed adjacency: for each particle, the pairs it belongs to, in pair order.
 /// Entry `e` encodes pair `e >> 1` and side `e & 1` (0 = first particle, 1 = second).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -48,14 +62,7 @@ pub struct Adjacency {
 impl Adjacency {
     /// Build from a pair list over `n` particles (sequential: the fill order is the pair order).
     pub fn build(n: usize, pairs: &[[u32; 2]]) -> Self {
-        let mut start = vec![0u32; n + 1];
-        for p in pairs {
-            start[p[0] as usize + 1] += 1;
-            start[p[1] as usize + 1] += 1;
-        }
-        for i in 0..n {
-            start[i + 1] += start[i];
-        }
+        let start = prefix_counts(n, pairs.iter().flatten().copied());
         let mut fill = start.clone();
         let mut entries = vec![0u32; 2 * pairs.len()];
         for (k, p) in pairs.iter().enumerate() {

@@ -57,3 +57,16 @@ pub fn bonded_lattice(
     let cfg = SolverConfig::for_particles(&p);
     Solver::new(p, bonds, Vec::new(), m, 0.0, cfg).unwrap()
 }
+
+/// A solver of the free particles `p`: no bonds, no walls, the default material.
+pub fn free_particles(p: ParticleSet, cfg: SolverConfig) -> Solver {
+    Solver::new(
+        p,
+        Vec::new(),
+        Vec::new(),
+        MaterialParams::default(),
+        0.0,
+        cfg,
+    )
+    .unwrap()
+}

@@ -4,13 +4,7 @@ use super::*;
 use crate::signal::pochhammer::{rayleigh_ratio, PHI_MAX};
 
 fn steel_bar(diameter_m: f64) -> BarProps {
-    BarProps {
-        modulus_pa: 210e9,
-        density_kg_m3: 7800.0,
-        diameter_m,
-        poisson_ratio: 0.29,
-        length_m: 2.0,
-    }
+    BarProps::steel(diameter_m, 2.0)
 }
 
 /// Smooth trapezoid: raised-cosine ramps of `rise` samples, flat `flat` samples.

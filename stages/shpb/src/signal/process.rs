@@ -157,28 +157,28 @@ pub fn process(params: &ProcessParams, record: &BarRecord) -> Result<ProcessedTe
         (span.end as f64 - opening).ceil() as usize
     };
     let overlap_limit = (2.0 * shift_i).floor() as usize;
-    if len > overlap_limit {
-        notes.push(format!(
-            "window shortened from {:.1} µs to {:.1} µs: the incident pulse would overlap its reflection at the incident gauge (round trip 2·L_i/C0)",
-            len as f64 * dt * 1e6,
-            overlap_limit as f64 * dt * 1e6
-        ));
-        len = overlap_limit;
-    }
+    limit_window(
+        &mut len,
+        overlap_limit,
+        dt,
+        "shortened",
+        "the incident pulse would overlap its reflection at the incident gauge (round trip 2·L_i/C0)",
+        &mut notes,
+    );
     let last_valid = (n as f64 - 1.0 - shift_i.max(shift_t)).floor();
     let room = if last_valid > w0 as f64 {
         (last_valid as usize) - w0
     } else {
         0
     };
-    if len > room {
-        notes.push(format!(
-            "window cut from {:.1} µs to {:.1} µs: the reflected or transmitted pulse runs past the record end",
-            len as f64 * dt * 1e6,
-            room as f64 * dt * 1e6
-        ));
-        len = room;
-    }
+    limit_window(
+        &mut len,
+        room,
+        dt,
+        "cut",
+        "the reflected or transmitted pulse runs past the record end",
+        &mut notes,
+    );
     if len < MIN_WINDOW_SAMPLES {
         return Err(ProcessError::NoPulse(format!(
             "the analysis window at the faces holds only {len} samples (record too short for the gauge distances?)"
@@ -237,6 +237,26 @@ pub fn process(params: &ProcessParams, record: &BarRecord) -> Result<ProcessedTe
     };
     check_finite(&out)?;
     Ok(out)
+}
+
+/// Cuts the analysis window `len` (samples `dt` apart) to `limit` if it is
+/// longer, saying in a note how (`shortened`, `cut`) and why.
+fn limit_window(
+    len: &mut usize,
+    limit: usize,
+    dt: f64,
+    how: &str,
+    why: &str,
+    notes: &mut Vec<String>,
+) {
+    if *len > limit {
+        notes.push(format!(
+            "window {how} from {:.1} µs to {:.1} µs: {why}",
+            *len as f64 * dt * 1e6,
+            limit as f64 * dt * 1e6
+        ));
+        *len = limit;
+    }
 }
 
 /// Never hand out NaN or infinity: JSON cannot hold them.

@@ -187,13 +187,7 @@ mod tests {
 
     #[test]
     fn linear_shift_moves_by_the_travel_time() {
-        let bar = BarProps {
-            modulus_pa: 210e9,
-            density_kg_m3: 7800.0,
-            diameter_m: 0.02,
-            poisson_ratio: 0.29,
-            length_m: 2.0,
-        };
+        let bar = BarProps::steel(0.02, 2.0);
         let dt = 1e-7;
         let x: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.01).sin()).collect();
         let d = 37.5 * dt * bar.wave_speed_m_s();
