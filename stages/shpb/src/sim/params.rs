@@ -209,8 +209,10 @@ pub struct ImpactParamsWith<M> {
     pub recorder: RecorderParams,
     /// Numerical resolution.
     pub solver: SolverParams,
-    /// Knobs of the `dem` specimen model (`M`); none: its defaults. Not
-    /// serialised when absent, so the params of other models keep their form.
+    /// Knobs of the `dem` specimen model (in a pipeline: the DEM crate's
+    /// `damping`, `time_step_safety`, `max_substeps`, `relax_ratio`,
+    /// `relax_steps`, `kernel`); none: their defaults. Not serialised when
+    /// absent, so the params of other models keep their form.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dem: Option<M>,
 }
