@@ -7,6 +7,7 @@ pub mod bonding;
 pub mod calibrate;
 pub mod drain;
 pub mod freeze;
+pub mod freeze_params;
 pub mod frost;
 pub mod pack;
 pub mod pack_params;
