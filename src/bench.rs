@@ -192,7 +192,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
             let mut planned = 0;
             for _ in 0..runs.max(1) {
                 let t = Instant::now();
-                let (_, list) = run::plan(&p, registry, Some(&cache), &limits)?;
+                let (_, list) = run::plan(&p, registry, Some(&cache), &limits, None)?;
                 times.push(t.elapsed().as_secs_f64());
                 planned = list.len();
             }
@@ -389,6 +389,7 @@ pub fn run(cmd: BenchCommand, registry: &Registry) -> Result<(), AppError> {
                     pipeline_name: "bench".into(),
                     pipeline_path: "bench.toml".into(),
                     pipeline_text: String::new(),
+                    preset: None,
                     tool_version: env!("CARGO_PKG_VERSION").into(),
                     matrix: json!({}),
                     planned_nodes: planned.clone(),

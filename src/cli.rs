@@ -54,6 +54,9 @@ pub enum Command {
         /// Keep data files out of the run log (for data that may not be shared; replay then needs the files).
         #[arg(long)]
         no_attach: bool,
+        /// Apply the pipeline file's preset NAME (a `[preset.NAME]` table of param overrides).
+        #[arg(long, value_name = "NAME")]
+        preset: Option<String>,
         /// The matrix and data-file limits.
         #[command(flatten)]
         limits: LimitArgs,
@@ -92,6 +95,9 @@ pub enum Command {
         /// Print the submission as JSON.
         #[arg(long)]
         json: bool,
+        /// Apply the pipeline file's preset NAME (a `[preset.NAME]` table of param overrides).
+        #[arg(long, value_name = "NAME")]
+        preset: Option<String>,
     },
     /// Which units of a submission are done, pending, running or failed.
     Status {
@@ -111,6 +117,9 @@ pub enum Command {
         /// Cache folder.
         #[arg(long)]
         cache: Option<PathBuf>,
+        /// Apply the pipeline file's preset NAME (a `[preset.NAME]` table of param overrides).
+        #[arg(long, value_name = "NAME")]
+        preset: Option<String>,
         /// The matrix and data-file limits.
         #[command(flatten)]
         limits: LimitArgs,
@@ -212,6 +221,7 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
             unit,
             manifest,
             no_attach,
+            preset,
             limits,
         } => {
             let progress = !json && std::io::stderr().is_terminal();
@@ -224,6 +234,7 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
                 progress,
                 limits: limits.limits(),
                 no_attach,
+                preset,
             };
             let s = if unit.is_some() || manifest.is_some() {
                 crate::slurm::run_task(&pipeline, &registry, &opts, unit, manifest.as_deref())?
@@ -291,6 +302,7 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
             out: out_dir,
             max_array_size,
             json,
+            preset,
         } => {
             if !slurm {
                 return Err(AppError::BadInput(
@@ -308,6 +320,7 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
                 cache,
                 out: out_dir,
                 max_array_size,
+                preset,
             };
             let s = crate::slurm::submit::submit(&pipeline, &registry, &opts)?;
             if json {
@@ -334,12 +347,26 @@ pub fn dispatch(cli: Cli) -> Result<(), AppError> {
             pipeline,
             json,
             cache,
+            preset,
             limits,
         } => {
-            let (_, nodes) = run::plan(&pipeline, &registry, cache.as_deref(), &limits.limits())?;
+            let (plan, nodes) = run::plan(
+                &pipeline,
+                &registry,
+                cache.as_deref(),
+                &limits.limits(),
+                preset.as_deref(),
+            )?;
             if json {
-                out(&serde_json::to_string_pretty(&json!({ "nodes": nodes })).unwrap_or_default());
+                let presets = crate::pipeline::preset::json(&plan.decl);
+                out(
+                    &serde_json::to_string_pretty(&json!({ "presets": presets, "nodes": nodes }))
+                        .unwrap_or_default(),
+                );
             } else {
+                for line in crate::pipeline::preset::describe(&plan.decl) {
+                    out(&line);
+                }
                 for n in &nodes {
                     out(&format!(
                         "{:<7} {:<56} {:<16} <- {}",

@@ -19,7 +19,7 @@ pub fn summary_json(path: &Path) -> Result<serde_json::Value, AppError> {
         "complete": run.complete,
         "intact": run.damage.is_empty(),
         "run_id": run.meta.as_ref().map(|m| m.run_id.clone()),
-        "pipeline": run.meta.as_ref().map(|m| serde_json::json!({"name": m.pipeline_name, "path": m.pipeline_path, "text": m.pipeline_text, "tool_version": m.tool_version, "matrix": m.matrix})),
+        "pipeline": run.meta.as_ref().map(|m| serde_json::json!({"name": m.pipeline_name, "path": m.pipeline_path, "text": m.pipeline_text, "preset": m.preset, "tool_version": m.tool_version, "matrix": m.matrix})),
         "nodes": run.nodes.iter().map(|n| serde_json::json!({
             "id": n.id, "stage": n.stage, "stage_version": n.stage_version, "axes": n.axes, "cache": n.cache,
             "seconds": n.seconds, "output": n.output_hash, "inputs": n.inputs, "files": n.files, "error": n.error, "params": n.params,

@@ -166,10 +166,13 @@ pub fn replay(path: &Path, registry: &Registry, jobs: usize) -> Result<ReplayRep
         from_disk: Mutex::new(Vec::new()),
     };
     let limits = Limits::default();
-    let plan = plan_from_source(source, registry, &files, &limits).map_err(|e| match e {
-        AppError::BadInput(m) => AppError::BadInput(format!("{m}{}", damaged())),
-        e => e,
-    })?;
+    let preset = run.meta.as_ref().and_then(|m| m.preset.clone());
+    let plan = plan_from_source(source, registry, &files, &limits, preset.as_deref()).map_err(
+        |e| match e {
+            AppError::BadInput(m) => AppError::BadInput(format!("{m}{}", damaged())),
+            e => e,
+        },
+    )?;
     // The nodes the run planned (all of the pipeline's when the log does
     // not say, or a cluster unit's).
     let planned: Vec<String> = match run.meta.as_ref().map(|m| &m.planned_nodes) {

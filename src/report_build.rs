@@ -112,8 +112,13 @@ pub fn write(
     let report = Report {
         title: format!("frostrock run {} of `{}`", run_id, plan.decl.name),
         intro: format!(
-            "Pipeline file `{}`; {} expanded nodes; seed {}.",
+            "Pipeline file `{}`{}; {} expanded nodes; seed {}.",
             plan.decl.source.path.display(),
+            plan.decl
+                .preset
+                .as_ref()
+                .map(|p| format!(", preset `{p}`"))
+                .unwrap_or_default(),
             plan.instances.len(),
             plan.decl.seed
         ),

@@ -32,6 +32,8 @@ pub struct RunOptions {
     pub limits: Limits,
     /// Keep data files out of the run log (`--no-attach`).
     pub no_attach: bool,
+    /// The pipeline file's preset to apply (`--preset`).
+    pub preset: Option<String>,
 }
 
 /// What a finished run left behind.
@@ -55,13 +57,19 @@ pub struct RunSummary {
     pub notes: Vec<String>,
 }
 
-/// Read, parse and check a pipeline file under the default limits.
+/// Read, parse and check a pipeline file under the default limits, without a preset.
 pub fn load_plan(path: &Path, registry: &Registry) -> Result<Plan, AppError> {
-    load_plan_with(path, registry, &Limits::default())
+    load_plan_with(path, registry, &Limits::default(), None)
 }
 
-/// Read, parse and check a pipeline file under `limits`.
-pub fn load_plan_with(path: &Path, registry: &Registry, limits: &Limits) -> Result<Plan, AppError> {
+/// Read, parse and check a pipeline file under `limits`, with its preset
+/// `preset` applied.
+pub fn load_plan_with(
+    path: &Path,
+    registry: &Registry,
+    limits: &Limits,
+    preset: Option<&str>,
+) -> Result<Plan, AppError> {
     let source = Source::read(path, limits.max_file_bytes).map_err(|e| {
         AppError::BadInput(format!("cannot read pipeline file {}: {e}", path.display()))
     })?;
@@ -69,17 +77,22 @@ pub fn load_plan_with(path: &Path, registry: &Registry, limits: &Limits) -> Resu
         dir: source.dir(),
         max_bytes: limits.max_file_bytes,
     };
-    plan_from_source(source, registry, &files, limits)
+    plan_from_source(source, registry, &files, limits, preset)
 }
 
-/// Parse and check a pipeline text whose files come from `files`.
+/// Parse and check a pipeline text whose files come from `files`, with its
+/// preset `preset` applied.
 pub fn plan_from_source(
     source: Source,
     registry: &Registry,
     files: &dyn FileSource,
     limits: &Limits,
+    preset: Option<&str>,
 ) -> Result<Plan, AppError> {
-    let decl = pipeline::parse(&source)?;
+    let mut decl = pipeline::parse(&source)?;
+    if let Some(name) = preset {
+        pipeline::preset::apply(&mut decl, name).map_err(AppError::BadInput)?;
+    }
     Ok(pipeline::check_with(decl, registry, files, limits)?)
 }
 
@@ -131,7 +144,7 @@ pub fn cache_dir(pipeline: &Path, opt: Option<&Path>) -> PathBuf {
 
 /// Run a pipeline file.
 pub fn run(path: &Path, registry: &Registry, opts: &RunOptions) -> Result<RunSummary, AppError> {
-    let plan = load_plan_with(path, registry, &opts.limits)?;
+    let plan = load_plan_with(path, registry, &opts.limits, opts.preset.as_deref())?;
     run_plan(path, plan, None, opts)
 }
 
@@ -170,6 +183,7 @@ pub fn run_plan(
         pipeline_name: plan.decl.name.clone(),
         pipeline_path: path.display().to_string(),
         pipeline_text: plan.decl.source.text.to_string(),
+        preset: plan.decl.preset.clone(),
         tool_version: env!("CARGO_PKG_VERSION").to_string(),
         matrix: plan.matrix_json(),
         planned_nodes: plan
@@ -322,8 +336,9 @@ pub fn plan(
     registry: &Registry,
     cache_opt: Option<&Path>,
     limits: &Limits,
+    preset: Option<&str>,
 ) -> Result<(Plan, Vec<PlannedNode>), AppError> {
-    let plan = load_plan_with(path, registry, limits)?;
+    let plan = load_plan_with(path, registry, limits, preset)?;
     let cache = Cache::new(cache_dir(path, cache_opt));
     let mut hashes: Vec<Option<String>> = vec![None; plan.instances.len()];
     let mut out = Vec::new();

@@ -20,6 +20,10 @@ fn static_chain(dir: &std::path::Path) -> std::path::PathBuf {
         "pore_20c",
         "pack",
         "skeleton_dry",
+        "pack_coarse",
+        "skeleton_dry_coarse",
+        "cal_dry_coarse",
+        "cal_wet_coarse",
         "cal_dry",
         "cal_wet",
         "specimen",
@@ -69,9 +73,11 @@ fn the_shipped_study_predicts_the_frozen_gain_from_a_20c_calibration() {
         .iter()
         .map(|n| n["id"].as_str().unwrap().to_string())
         .collect();
-    for cal in ["cal_dry", "cal_wet"] {
+    for cal in ["cal_dry", "cal_wet", "cal_dry_coarse", "cal_wet_coarse"] {
         assert_eq!(
-            ids.iter().filter(|i| i.starts_with(cal)).count(),
+            ids.iter()
+                .filter(|i| *i == cal || i.starts_with(&format!("{cal}[")))
+                .count(),
             1,
             "{ids:?}"
         );

@@ -140,8 +140,10 @@ pub struct Impact;
 
 impl TypedStage for Impact {
     const KIND: &'static str = "shpb.impact";
-    /// Own version 1, plus the DEM solver's (the `dem` specimen model runs it).
-    const VERSION: &'static str = concat!("1-dem", super::dem::dem_solver_version!());
+    /// Own version 2 (with dispersion the specimen runs once, on the bars'
+    /// own impact-end wave), plus the DEM solver's (the `dem` specimen model
+    /// runs it).
+    const VERSION: &'static str = concat!("2-dem", super::dem::dem_solver_version!());
     const ABOUT: &'static str = "simulate a Hopkinson-bar impact: gas gun, striker, exact elastic bars, elastic/lumped/wave specimen; gives a lab-shaped bar record plus the true face history";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec {

@@ -21,6 +21,9 @@ pub struct RunMeta {
     pub pipeline_path: String,
     /// Full text of the pipeline file.
     pub pipeline_text: String,
+    /// The pipeline file's preset the run applied (`--preset`), if any.
+    #[serde(default)]
+    pub preset: Option<String>,
     /// Version of the frostrock binary that ran it.
     pub tool_version: String,
     /// Resolved matrix (axis name -> list of values).

@@ -42,6 +42,7 @@ pub fn meta(planned: &[&str]) -> RunMeta {
         pipeline_name: "lab-shpb".into(),
         pipeline_path: "pipelines/lab-shpb.toml".into(),
         pipeline_text: PIPELINE.into(),
+        preset: None,
         tool_version: "0.1.0".into(),
         matrix: json!({ "test": ["t1", "t2"] }),
         planned_nodes: planned.iter().map(|s| s.to_string()).collect(),

@@ -367,7 +367,7 @@ impl Clock {
 
 /// The metadata record's string map; JSON values are stored as JSON text.
 fn meta_to_map(meta: &RunMeta) -> BTreeMap<String, String> {
-    BTreeMap::from([
+    let mut map = BTreeMap::from([
         ("run_id".into(), meta.run_id.clone()),
         ("pipeline_name".into(), meta.pipeline_name.clone()),
         ("pipeline_path".into(), meta.pipeline_path.clone()),
@@ -379,7 +379,11 @@ fn meta_to_map(meta: &RunMeta) -> BTreeMap<String, String> {
             serde_json::to_string(&meta.planned_nodes).unwrap_or_default(),
         ),
         ("started_unix_ms".into(), meta.started_unix_ms.to_string()),
-    ])
+    ]);
+    if let Some(p) = &meta.preset {
+        map.insert("preset".into(), p.clone());
+    }
+    map
 }
 
 /// Checks `bytes` is one JSON object (Foxglove's `json` encoding needs one).

@@ -12,6 +12,7 @@ pub mod files;
 pub mod graph;
 pub mod limits;
 pub mod model;
+pub mod preset;
 pub mod subst;
 pub mod table;
 pub mod tree;

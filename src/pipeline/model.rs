@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::diag::Diagnostic;
+use super::preset::{check_presets, parse_presets, PresetDecl};
 use super::tree::{Entry, Kind, Span, Val};
 
 /// A pipeline file as read from disk.
@@ -123,9 +124,21 @@ pub struct PipelineDecl {
     /// `attach` (default true): whether the run log keeps copies of the data
     /// files; `false` for data that may not be shared.
     pub attach: bool,
+    /// `[preset.NAME]` tables in file order.
+    pub presets: Vec<PresetDecl>,
+    /// The preset applied to the nodes' params (`--preset`), if any.
+    pub preset: Option<String>,
 }
 
-const TOP_KEYS: &[&str] = &["name", "seed", "description", "attach", "matrix", "node"];
+const TOP_KEYS: &[&str] = &[
+    "name",
+    "seed",
+    "description",
+    "attach",
+    "matrix",
+    "node",
+    "preset",
+];
 
 /// Parse the file's structure (TOML syntax, top-level keys, node shapes).
 pub fn parse(source: &Source) -> Result<PipelineDecl, Diagnostic> {
@@ -211,14 +224,22 @@ pub fn parse(source: &Source) -> Result<PipelineDecl, Diagnostic> {
             "the pipeline has no nodes: add a `[node.ID]` table with a `stage`",
         ));
     }
-    Ok(PipelineDecl {
+    let presets = match root.get("preset") {
+        Some(e) => parse_presets(source, e)?,
+        None => Vec::new(),
+    };
+    let decl = PipelineDecl {
         source: source.clone(),
         name,
         seed,
         matrix,
         nodes,
         attach,
-    })
+        presets,
+        preset: None,
+    };
+    check_presets(&decl)?;
+    Ok(decl)
 }
 
 fn valid_name(s: &str) -> bool {

@@ -52,6 +52,9 @@ pub struct Manifest {
     pub pipeline: PathBuf,
     /// The pipeline's name.
     pub pipeline_name: String,
+    /// The pipeline file's preset the plan was made with (`--preset`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
     /// [`plan_hash`] of the plan the units were cut from.
     pub plan_hash: String,
     /// Absolute path of the shared cache.

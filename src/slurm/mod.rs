@@ -55,7 +55,7 @@ pub fn run_task(
     unit: Option<usize>,
     manifest: Option<&Path>,
 ) -> Result<RunSummary, AppError> {
-    let plan = crate::run::load_plan_with(path, registry, &opts.limits)?;
+    let plan = crate::run::load_plan_with(path, registry, &opts.limits, opts.preset.as_deref())?;
     let selection = selection(&plan, unit, manifest)?;
     let mut summary = crate::run::run_plan(path, plan, selection.as_ref(), opts)?;
     if let (Some(m), None) = (manifest, unit) {

@@ -145,12 +145,13 @@ pub fn array_script(m: &Manifest, chunk: &ArrayChunk, opts: &SlurmOptions, exe: 
     s += "set -euo pipefail\n";
     s += &format!("unit=$(( SLURM_ARRAY_TASK_ID + {} ))\n", chunk.offset);
     s += &format!(
-        "exec {} run {} --unit \"$unit\" --manifest {} --cache {} --out {}\"/unit-$unit\" --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\"\n",
+        "exec {} run {} --unit \"$unit\" --manifest {} --cache {} --out {}\"/unit-$unit\" --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\"{}\n",
         q(exe),
         q(&m.pipeline),
         q(&m.dir.join("manifest.json")),
         q(&m.cache),
-        q(&m.dir.join("units"))
+        q(&m.dir.join("units")),
+        preset_arg(m)
     );
     s
 }
@@ -175,15 +176,24 @@ pub fn final_script(m: &Manifest, opts: &SlurmOptions, exe: &Path) -> String {
     s += &common_lines(opts);
     s += "set -euo pipefail\n";
     s += &format!(
-        "exec {} run {} --manifest {} --cache {} --out {} --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\" --json > {}\n",
+        "exec {} run {} --manifest {} --cache {} --out {} --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\"{} --json > {}\n",
         q(exe),
         q(&m.pipeline),
         q(&m.dir.join("manifest.json")),
         q(&m.cache),
         q(&m.out),
+        preset_arg(m),
         q(&m.dir.join("final.json"))
     );
     s
+}
+
+/// ` --preset NAME` when the submission was made with a preset.
+fn preset_arg(m: &Manifest) -> String {
+    m.preset
+        .as_deref()
+        .map(|p| format!(" --preset {}", quote(p)))
+        .unwrap_or_default()
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@ use super::queue::{self, JobState, States};
 use crate::adapters::Registry;
 use crate::cache::Cache;
 use crate::error::AppError;
-use crate::run::load_plan;
+use crate::run::load_plan_with;
 
 /// One unit's state.
 #[derive(Debug, Clone, Serialize)]
@@ -76,7 +76,12 @@ fn word(s: JobState) -> &'static str {
 /// The state of a submission (`path`: its folder or manifest).
 pub fn status(path: &Path, registry: &Registry) -> Result<StatusReport, AppError> {
     let m = Manifest::read(path)?;
-    let plan = load_plan(&m.pipeline, registry)?;
+    let plan = load_plan_with(
+        &m.pipeline,
+        registry,
+        &Default::default(),
+        m.preset.as_deref(),
+    )?;
     m.check_plan(&plan)?;
     let hashes = super::cached_hashes(&plan, &Cache::new(&m.cache));
     let is_cached = |id: &str| {

@@ -17,7 +17,7 @@ use crate::adapters::Registry;
 use crate::cache::{write_atomic, Cache};
 use crate::clock;
 use crate::error::AppError;
-use crate::run::{cache_dir, load_plan};
+use crate::run::{cache_dir, load_plan_with};
 
 /// Options of `frostrock submit`.
 #[derive(Debug, Clone, Default)]
@@ -32,6 +32,8 @@ pub struct SubmitOptions {
     pub out: Option<PathBuf>,
     /// MaxArraySize to cut arrays for, instead of asking `scontrol`.
     pub max_array_size: Option<usize>,
+    /// The pipeline file's preset to apply (`--preset`); the tasks apply it too.
+    pub preset: Option<String>,
 }
 
 /// What a submission did.
@@ -80,7 +82,7 @@ pub fn submit(
     opts: &SubmitOptions,
 ) -> Result<Submitted, AppError> {
     opts.slurm.validate()?;
-    let plan = load_plan(path, registry)?;
+    let plan = load_plan_with(path, registry, &Default::default(), opts.preset.as_deref())?;
     let pipeline = path
         .canonicalize()
         .map_err(|e| AppError::BadInput(format!("cannot resolve {}: {e}", path.display())))?;
@@ -128,6 +130,7 @@ pub fn submit(
         format: FORMAT.into(),
         pipeline,
         pipeline_name: plan.decl.name.clone(),
+        preset: plan.decl.preset.clone(),
         plan_hash: plan_hash(&plan),
         cache: cache_path,
         out,

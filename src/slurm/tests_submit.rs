@@ -37,6 +37,7 @@ fn a_dry_run_writes_a_manifest_and_scripts_that_a_task_can_use() {
         cache: Some(dir.join("cache")),
         out: Some(dir.join("out")),
         max_array_size: Some(4),
+        preset: None,
     };
     let s = submit(&pipeline, &registry, &opts).unwrap();
     let m = &s.manifest;

@@ -124,3 +124,59 @@ fn secant_step_converges_on_a_power_law_model() {
     }
     panic!("did not finish");
 }
+
+/// Calibrate at a coarse level first, then correct at the target level:
+/// started from the coarse calibration's material, the target level's
+/// secant (peak ∝ s_σ, E ∝ s_E from its first trial) meets the 2.5 %
+/// tolerance within two UCS runs, though its first trial (the coarse
+/// material) is about 20 % off on both. Coarse radii ×3 (~400 particles),
+/// target ×2 (~1,400, the quick study's level).
+#[test]
+fn a_coarse_calibration_starts_the_target_level_within_two_trials() {
+    let at = |radius_scale: f64| {
+        pack(
+            &PackParams {
+                radius_scale,
+                material: MaterialParams::brief_saturated(),
+                ..Default::default()
+            },
+            1,
+            &mut (),
+        )
+        .unwrap()
+    };
+    let cp = CalibrateParams {
+        ucs: UcsParams {
+            strain_rate_per_s: 2.0,
+            ..Default::default()
+        },
+        tolerance: 0.025,
+        ..Default::default()
+    };
+    let coarse = calibrate(&cp, &at(3.0), &mut ()).unwrap();
+    assert!(coarse.converged, "{:?}", coarse.notes);
+    let fine = calibrate(
+        &CalibrateParams {
+            start_material: Some(coarse.material.clone()),
+            ..cp.clone()
+        },
+        &at(2.0),
+        &mut (),
+    )
+    .unwrap();
+    println!(
+        "coarse {} trials, target level {} trials (first trial's errors: peak {:+.1} %, E {:+.1} %)",
+        coarse.trials.len(),
+        fine.trials.len(),
+        100.0 * (fine.trials[0].peak_stress_pa / 40e6 - 1.0),
+        100.0 * (fine.trials[0].youngs_modulus_pa.unwrap() / 4e9 - 1.0)
+    );
+    assert!(fine.converged, "{:?}", fine.notes);
+    assert!(
+        fine.trials.len() <= 2,
+        "{} trials: {:?}",
+        fine.trials.len(),
+        fine.trials
+    );
+    assert!(fine.peak_error.abs() <= 0.025 && fine.modulus_error.unwrap().abs() <= 0.025);
+}

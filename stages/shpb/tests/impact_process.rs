@@ -118,10 +118,7 @@ fn processing_recovers_the_true_stress_wave() {
 
 /// With dispersion on in the simulation and corrected in processing, the
 /// two-wave and three-wave stresses are recovered up to the true peak (the
-/// loading branch); uncorrected they are clearly worse. (Late in the window,
-/// past the peak, waves that reached the impact end a second time carry
-/// less dispersion in the simulation than in a real bar, and the three-wave
-/// front force there is off by up to 15 %.)
+/// loading branch); uncorrected they are clearly worse.
 #[test]
 fn processing_recovers_the_stress_with_dispersion() {
     for model in [SpecimenModel::Lumped, SpecimenModel::Wave] {
@@ -140,6 +137,27 @@ fn processing_recovers_the_stress_with_dispersion() {
             "{model:?}: uncorrected {b3}, {b2}"
         );
     }
+}
+
+/// The striker leaves the bar before the reflected pulse comes back, so the
+/// impact end is free and the returning wave is dispersed over its whole
+/// round trip: the corrected three-wave stress of the lumped specimen holds
+/// over the whole window, past the peak too (with the return dispersed only
+/// from the impact end, the front force late in the window was off by up to
+/// 15 %).
+#[test]
+fn the_whole_window_holds_with_a_free_impact_end() {
+    let r = simulate(SpecimenModel::Lumped, true);
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.contains("dispersed over their whole round trip")),
+        "{:?}",
+        r.notes
+    );
+    let (e3, e2) = errors(&r, &run_process(&r, true), false);
+    println!("lumped dispersed, whole window: three-wave {e3:.4}, two-wave {e2:.4}");
+    assert!(e3 < TOL_DISPERSED && e2 < TOL_DISPERSED, "{e3}, {e2}");
 }
 
 #[test]

@@ -218,8 +218,8 @@ pub struct ImportParams {
     pub gauge_factor: f64,
     /// Wheatstone bridge of the gauges, needed when volts are converted by the bridge formula (no
     /// `strain_per_volt`): ε = k·V_out/(GF·V_ex·G) with k = 4 for `quarter` (1 active arm), 2 for
-    /// `half` (2 arms, bending cancels), 1 for `full` (4 arms), 2/(1+ν) for `full_poisson` (2 axial
-    /// + 2 Poisson arms) (Hoffmann, HBM 1989, §7; docs/shpb-processing.md). No default: a wrong
+    /// `half` (2 arms, bending cancels), 1 for `full` (4 arms), 2/(1+ν) for `full_poisson` (2
+    /// axial and 2 Poisson arms) (Hoffmann, HBM 1989, §7; docs/shpb-processing.md). No default: a wrong
     /// wiring scales every strain by 2 or 4.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bridge: Option<BridgeType>,

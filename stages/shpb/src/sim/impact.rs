@@ -8,12 +8,16 @@
 //! distances are rounded to `C0·Δt/2` at most, and the record's set-up holds
 //! the rounded (simulated) values so that processing uses what ran.
 //!
-//! Dispersion (two passes): see [`super::dispersive`].
+//! Dispersion: see [`super::dispersive`]; the specimen runs once where the
+//! record is short enough ([`specimen_passes`]).
 
 use super::assemble::{finish, FinishInfo};
 use super::bars::{run, Line, RunOutput, RunSetup};
 use super::contact::ImpactEnd;
-use super::dispersive::{incident_at_face, incident_channel, transmission_channel, DispersiveBar};
+use super::dispersive::{
+    drive_change, impact_end_free, incident_at_face, incident_channel, specimen_passes,
+    transmission_channel, DispersiveBar,
+};
 use super::error::{ImpactError, ParamError};
 use super::grid::grid_bar;
 use super::gun::fire;
@@ -22,7 +26,9 @@ use super::params::{ImpactParamsWith, SpecimenModel};
 use super::recorder::{incident_gauge, transmission_gauge};
 use super::report::{GunReport, ImpactReport, ResolutionReport};
 use super::shaper::Shaper;
-use super::specimen::{Coupling, ElasticSpecimen, LumpedSpecimen, Specimen, WaveSpecimen};
+use super::specimen::{
+    AbsorbingFaces, Coupling, ElasticSpecimen, LumpedSpecimen, Specimen, WaveSpecimen,
+};
 use crate::signal::pochhammer::PhaseVelocityTable;
 use frostrock_params::Validate;
 
@@ -35,7 +41,8 @@ const MAX_WAVE_WORK: f64 = 4e9;
 type BuiltSpecimen = (Box<dyn Specimen>, String, usize, usize, Vec<String>);
 
 /// A caller-supplied specimen factory: given the bars' impedances and step,
-/// build the specimen model (called once, or twice with dispersion).
+/// build the specimen model (called once; more often only with dispersion on
+/// a record longer than [`specimen_passes`] allows for one).
 pub type SpecimenFactory<'a> = dyn FnMut(Coupling) -> Result<Box<dyn Specimen>, String> + 'a;
 
 /// Simulate one SHPB impact with a built-in specimen model (`elastic`,
@@ -277,12 +284,6 @@ fn simulate<M: Validate>(
                      (from the DEM specimen; they replace the specimen table's geometry)",
                     sp.length_mm, sp.diameter_mm, sp.density_kg_m3
                 ));
-                if params.dispersion {
-                    n.push(
-                        "dem specimen with dispersion: the DEM runs twice (one pass per bar path)"
-                            .into(),
-                    );
-                }
                 (spec, "dem".into(), 0, 1, n)
             }
         })
@@ -303,10 +304,6 @@ fn simulate<M: Validate>(
     let (mut specimen, model, spec_cells, substeps, mut model_notes) = build()?;
     notes.append(&mut model_notes);
     let mut end = new_end();
-    let first = run(&setup, &mut end, specimen.as_mut());
-    if let Some(e) = &first.specimen_error {
-        return Err(ImpactError::Specimen(e.clone()));
-    }
     let d_in = inc.gauge.to_specimen as f64 * inc.props.wave_speed_m_s() * dt;
     let d_tr = tr.gauge.to_specimen as f64 * tr.props.wave_speed_m_s() * dt;
     let (out, eps_i, eps_t, outcome): (RunOutput, Vec<f64>, Vec<f64>, _) = if params.dispersion {
@@ -322,33 +319,71 @@ fn simulate<M: Validate>(
             gauge: tr.gauge,
             dt_s: dt,
         };
-        let at_face = incident_at_face(&first, &dinc);
-        let (mut spec2, _, _, _, _) = build()?;
-        end = new_end();
-        let second = run(
-            &RunSetup {
-                incident_at_face: Some(&at_face),
-                ..setup
-            },
-            &mut end,
-            spec2.as_mut(),
-        );
-        if let Some(e) = &second.specimen_error {
-            return Err(ImpactError::Specimen(e.clone()));
-        }
-        let outcome = spec2.outcome();
-        let eps_i = incident_channel(&first, &second, &dinc);
-        let eps_t = transmission_channel(&second, &dtr);
+        // The impact end's wave before anything the specimen sends back
+        // reaches it: the bars alone, the specimen face absorbing.
+        let r0 = run(&setup, &mut new_end(), &mut AbsorbingFaces::new(coupling))
+            .incident
+            .right;
+        let passes = specimen_passes(steps, inc.line.cells);
+        let mut at_face = incident_at_face(&r0, None, &dinc);
+        let mut k = 0;
+        let (out, settled) = loop {
+            end = new_end();
+            let out = run(
+                &RunSetup {
+                    incident_at_face: Some(&at_face),
+                    ..setup
+                },
+                &mut end,
+                specimen.as_mut(),
+            );
+            if let Some(e) = &out.specimen_error {
+                return Err(ImpactError::Specimen(e.clone()));
+            }
+            let next = incident_at_face(&r0, Some(&out), &dinc);
+            let settled = drive_change(&at_face, &next);
+            k += 1;
+            if k == passes {
+                break (out, settled);
+            }
+            at_face = next;
+            specimen = build()?.0;
+        };
+        let free = impact_end_free(&out, &dinc);
+        let outcome = specimen.outcome();
+        let eps_i = incident_channel(&out, &r0, &dinc);
+        let eps_t = transmission_channel(&out, &dtr);
         notes.push(format!(
             "Pochhammer-Chree dispersion on the bar paths (impact end to face {:.0} mm, faces to gauges {:.1} / {:.1} mm, \
-             far-end reflection of the transmission bar); waves after their second arrival at the impact end are \
-             dispersed only from the impact end to the gauge",
+             far-end reflection of the transmission bar); {}",
             inc.props.length_m * 1e3,
             d_in * 1e3,
-            d_tr * 1e3
+            d_tr * 1e3,
+            if free {
+                "the striker had left the bar before anything came back, so the waves the specimen sent back are \
+                 dispersed over their whole round trip through the free impact end"
+            } else {
+                "the striker was still on the bar when the specimen's waves came back: after their second arrival \
+                 at the impact end they are dispersed only from the impact end to the gauge"
+            }
         ));
-        (second, eps_i, eps_t, outcome)
+        notes.push(format!(
+            "dispersion: the specimen ran {k} time{} on the dispersed incident pulse; what it sent back would change \
+             that pulse by {:.1e} of its peak within the record{}",
+            if k == 1 { "" } else { "s" },
+            settled,
+            if k == 1 {
+                " (nothing it sent back reaches the face before the record ends)"
+            } else {
+                ""
+            }
+        ));
+        (out, eps_i, eps_t, outcome)
     } else {
+        let first = run(&setup, &mut end, specimen.as_mut());
+        if let Some(e) = &first.specimen_error {
+            return Err(ImpactError::Specimen(e.clone()));
+        }
         notes.push("no dispersion: bars are exact 1D waveguides".into());
         let eps_i = incident_gauge(&first, inc.gauge, &inc.props);
         let eps_t = transmission_gauge(&first, tr.gauge, &tr.props);

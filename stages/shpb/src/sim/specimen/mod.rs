@@ -8,10 +8,12 @@
 //! compression positive, velocity `v` positive towards the transmission bar):
 //! incident-bar end `N1 = 2a - Z1·v1`, transmission-bar end `N2 = 2b + Z2·v2`.
 
+mod absorbing;
 mod elastic;
 mod lumped;
 mod wave;
 
+pub use absorbing::AbsorbingFaces;
 pub use elastic::ElasticSpecimen;
 pub use lumped::LumpedSpecimen;
 pub use wave::{WaveSpecimen, MAX_SUBSTEPS};
