@@ -477,16 +477,25 @@ pub(crate) fn set_aside_warning(cache: &Cache, key: &str, id: &str, why: &str) -
 /// of the executor, which runs every instance whose inputs are done, so an
 /// instance's wave is one more than its deepest input's.
 pub fn widest_wave(plan: &Plan, wanted: &BTreeSet<usize>) -> usize {
-    let mut wave = vec![0usize; plan.instances.len()];
     let mut width: std::collections::BTreeMap<usize, usize> = Default::default();
-    // Plan order is topological: inputs come first.
-    for (i, inst) in plan.instances.iter().enumerate() {
-        wave[i] = deps(inst).iter().map(|&j| wave[j] + 1).max().unwrap_or(0);
+    for (i, w) in waves(plan).into_iter().enumerate() {
         if wanted.contains(&i) {
-            *width.entry(wave[i]).or_default() += 1;
+            *width.entry(w).or_default() += 1;
         }
     }
     width.values().copied().max().unwrap_or(0)
+}
+
+/// The wave of each instance in the executor: 0 for an instance reading
+/// no other, else one more than its deepest input's. A wave starts once
+/// the one before it has ended.
+pub fn waves(plan: &Plan) -> Vec<usize> {
+    let mut wave = vec![0usize; plan.instances.len()];
+    // Plan order is topological: inputs come first.
+    for (i, inst) in plan.instances.iter().enumerate() {
+        wave[i] = deps(inst).iter().map(|&j| wave[j] + 1).max().unwrap_or(0);
+    }
+    wave
 }
 
 /// The worker threads a run uses for `jobs` asked (0: one a CPU), and a

@@ -1,7 +1,7 @@
 //! The run observer that records each finished node into the MCAP log and
-//! shows progress on a terminal (nothing when stderr is piped). While a node
-//! computes, its stage reports through a [`NodeSink`]: progress lines go to
-//! the bar's message, scene messages into the log on `/scene/<node id>`,
+//! shows progress on a terminal ([`RunProgress`]; nothing when stderr is
+//! piped). While a node computes, its stage reports through a [`NodeSink`]:
+//! its step counter and progress line go to its bar, scene messages into the log on `/scene/<node id>`,
 //! output files under `<run dir>/vtk/<node>/` ([`node_folder_name`]), and
 //! solver phase times, summed per stage and phase into the node's record
 //! (`phase_times_s`; wall-clock, so never in an artifact or a cache key).
@@ -10,14 +10,13 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-
 use crate::exec::{NodeResult, RunObserver, Status};
 use crate::log::{CacheStatus, FileRecord, InputRecord, NodeRecord, PhaseSeconds, RunLogWriter};
 use crate::pipeline::{Instance, Plan, Wire};
+use crate::progress::RunProgress;
 use crate::stage::NodeSink;
 
-/// Records nodes into a log and draws a progress bar.
+/// Records nodes into a log and draws the run's progress.
 pub struct LogObserver<'a> {
     plan: &'a Plan,
     writer: Mutex<Option<RunLogWriter>>,
@@ -25,7 +24,8 @@ pub struct LogObserver<'a> {
     hashes: Mutex<BTreeMap<usize, String>>,
     /// Phase times reported by running nodes, by node id, until each is logged.
     phases: Mutex<BTreeMap<String, PhaseSeconds>>,
-    bar: ProgressBar,
+    /// The bars, when progress is shown.
+    progress: Option<RunProgress>,
     files_dir: Option<PathBuf>,
     /// Whether data files are attached to the log.
     attach: bool,
@@ -37,33 +37,27 @@ pub struct LogObserver<'a> {
 
 impl<'a> LogObserver<'a> {
     /// Observe a plan; `writer` is None when no log is written (replay).
-    pub fn new(plan: &'a Plan, writer: Option<RunLogWriter>, progress: bool) -> Self {
-        let bar = if progress {
-            ProgressBar::with_draw_target(
-                Some(plan.instances.len() as u64),
-                ProgressDrawTarget::stderr(),
-            )
-        } else {
-            ProgressBar::hidden()
-        };
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
+    /// No progress is shown until [`LogObserver::with_progress`].
+    pub fn new(plan: &'a Plan, writer: Option<RunLogWriter>) -> Self {
         LogObserver {
             plan,
             writer: Mutex::new(writer),
             attached: Mutex::new(BTreeSet::new()),
             hashes: Mutex::new(BTreeMap::new()),
             phases: Mutex::new(BTreeMap::new()),
-            bar,
+            progress: None,
             files_dir: None,
             attach: true,
             problems: Mutex::new(Vec::new()),
             log_failure: Mutex::new(None),
         }
+    }
+
+    /// Draw the run's progress on stderr: the `wanted` instances (the run's
+    /// subset) on `workers` threads.
+    pub fn with_progress(mut self, wanted: &BTreeSet<usize>, workers: usize) -> Self {
+        self.progress = Some(RunProgress::new(self.plan, wanted, workers));
+        self
     }
 
     /// Let nodes write output files, each under `dir/<node folder>`.
@@ -95,7 +89,9 @@ impl<'a> LogObserver<'a> {
 
     /// Close the log (summary and index written) and the progress bar.
     pub fn finish(self) -> Result<(), String> {
-        self.bar.finish_and_clear();
+        if let Some(p) = self.progress {
+            p.finish();
+        }
         match self.writer.into_inner().unwrap_or_else(|e| e.into_inner()) {
             Some(w) => w.finish().map_err(|e| e.to_string()),
             None => Ok(()),
@@ -182,10 +178,17 @@ struct Sink<'o, 'a> {
 
 impl NodeSink for Sink<'_, '_> {
     fn shows_progress(&self) -> bool {
-        !self.obs.bar.is_hidden()
+        self.obs.progress.is_some()
     }
     fn progress(&self, line: &str) {
-        self.obs.bar.set_message(format!("{}: {line}", self.node));
+        if let Some(p) = &self.obs.progress {
+            p.line(&self.node, line);
+        }
+    }
+    fn steps(&self, done: u64, total: Option<u64>) {
+        if let Some(p) = &self.obs.progress {
+            p.steps(&self.node, done, total);
+        }
     }
     fn output_dir(&self) -> Option<PathBuf> {
         self.obs
@@ -234,11 +237,16 @@ impl RunObserver for LogObserver<'_> {
     }
 
     fn node_started(&self, inst: &Instance) {
-        self.bar.set_message(inst.id.clone());
+        if let Some(p) = &self.progress {
+            p.started(&inst.id);
+        }
     }
 
     fn node_finished(&self, inst: &Instance, r: &NodeResult) {
-        self.bar.inc(1);
+        if let Some(p) = &self.progress {
+            let computed = (r.status == Status::Miss).then_some(r.compute_s).flatten();
+            p.finished(&inst.id, computed);
+        }
         if matches!(r.status, Status::Skipped(_)) {
             return;
         }

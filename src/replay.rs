@@ -189,7 +189,7 @@ pub fn replay(path: &Path, registry: &Registry, jobs: usize) -> Result<ReplayRep
         crate::clock::now_unix_ms()
     ));
     let cache = Cache::new(&tmp);
-    let obs = LogObserver::new(&plan, None, false);
+    let obs = LogObserver::new(&plan, None);
     let results = exec::execute_only(
         &plan,
         &cache,

@@ -211,16 +211,20 @@ pub fn run_plan(
         Some(s) => exec::with_ancestors(&plan, s),
         None => (0..plan.instances.len()).collect(),
     };
-    notes.extend(exec::thread_count(&plan, &wanted, opts.jobs).1);
+    let (workers, capped) = exec::thread_count(&plan, &wanted, opts.jobs);
+    notes.extend(capped);
     let exec_opts = ExecOptions {
         force: opts.force.clone(),
         use_cache: !opts.no_cache,
         jobs: opts.jobs,
     };
     // Output files of nodes (DEM VTK series) go to <run dir>/vtk/<node>/.
-    let obs = LogObserver::new(&plan, Some(writer), opts.progress)
+    let mut obs = LogObserver::new(&plan, Some(writer))
         .with_files_dir(run_dir.join("vtk"))
         .attaching(attach);
+    if opts.progress {
+        obs = obs.with_progress(&wanted, workers);
+    }
     let results = exec::execute_only(&plan, &cache, &exec_opts, selection, &obs);
     let results: Vec<NodeResult> = results
         .into_iter()

@@ -125,7 +125,7 @@ pub struct Ctx<'a> {
 }
 
 /// What a running node may show and leave besides its artifact: a progress
-/// line, output files (VTK) under the run directory, and scene messages for
+/// line and step counter, output files (VTK) under the run directory, and scene messages for
 /// the run log. None of it enters the artifact or the cache key, and a cache
 /// hit produces none of it (the stage does not run). Every method does
 /// nothing by default; `()` is the silent sink.
@@ -136,6 +136,12 @@ pub trait NodeSink: Sync {
     }
     /// The node's current progress, one line (callers rate-limit it).
     fn progress(&self, _line: &str) {}
+    /// The node's step counter: `done` steps of `total` (None when not
+    /// known ahead; an upper bound is fine). A counter that goes back
+    /// starts a new phase (the next calibration trial). Called with
+    /// [`NodeSink::progress`] and rate-limited like it; the bar shows the
+    /// steps and their rate, and the run's ETA uses them.
+    fn steps(&self, _done: u64, _total: Option<u64>) {}
     /// The folder for this node's output files (`<run dir>/vtk/<node>`), not
     /// yet created; None when the run keeps no files.
     fn output_dir(&self) -> Option<std::path::PathBuf> {

@@ -1,5 +1,5 @@
-//! The [`DemObserver`] the runner hands a DEM stage: progress lines
-//! (rate-limited) to the node's sink, and snapshots turned into ParaView
+//! The [`DemObserver`] the runner hands a DEM stage: its step counter and a
+//! progress line (rate-limited) to the node's sink, and snapshots turned into ParaView
 //! files and Foxglove scenes as the node's `vtk` and `scene` choices say.
 //!
 //! Which snapshot is the final one: the stages offer their last snapshot
@@ -33,7 +33,7 @@ use super::outputs::Snapshots;
 use super::scene::scene_message;
 use crate::stage::NodeSink;
 
-/// Shortest interval between two progress lines.
+/// Shortest interval between two progress reports.
 const PROGRESS_EVERY: Duration = Duration::from_millis(250);
 
 /// A snapshot copied out of the solver, waiting to be known as final or not.
@@ -65,7 +65,7 @@ pub struct RunnerObserver<'a> {
     vtk: Snapshots,
     scene: Snapshots,
     samples: BTreeMap<String, u64>,
-    last_progress: Option<(Instant, u64)>,
+    last_progress: Option<Instant>,
     held: Option<Held>,
     vtk_frames: Vec<(f64, usize)>,
     last_vtk_time: Option<f64>,
@@ -156,22 +156,16 @@ impl DemObserver for RunnerObserver<'_> {
             return;
         }
         let now = Instant::now();
-        let rate = match self.last_progress {
-            Some((t, _)) if now.duration_since(t) < PROGRESS_EVERY => return,
-            Some((t, s)) if step > s => (step - s) as f64 / now.duration_since(t).as_secs_f64(),
-            _ => f64::NAN,
-        };
-        self.last_progress = Some((now, step));
-        let of = total.map(|t| format!(" of ≤ {t}")).unwrap_or_default();
-        let rate = if rate.is_finite() {
-            format!(", {rate:.0} steps/s")
-        } else {
-            String::new()
-        };
-        self.sink.progress(&format!(
-            "{}{stage} step {step}{of}, t = {sim_time_s:.4e} s{rate}",
-            self.prefix
-        ));
+        if self
+            .last_progress
+            .is_some_and(|t| now.duration_since(t) < PROGRESS_EVERY)
+        {
+            return;
+        }
+        self.last_progress = Some(now);
+        self.sink.steps(step, total);
+        self.sink
+            .progress(&format!("{}{stage}, t = {sim_time_s:.4e} s", self.prefix));
     }
 
     fn sample(&mut self, stage: &str, _sim_time_s: f64, _values: &[(&str, f64)]) {
