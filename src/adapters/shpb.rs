@@ -235,8 +235,9 @@ fn impact_error(e: sim::ImpactError) -> StageError {
 
 /// `shpb.impact` with the DEM specimen of the `dem_specimen` input (and the
 /// material of `dem_material` when connected) coupled to the bars
-/// ([`coupling::dem_impact`]). The DEM solver's phase times go to `sink`
-/// (the run log), never into the report.
+/// ([`coupling::dem_impact`]). Its bar step count goes to `sink` as the
+/// node's progress, the DEM solver's phase times to the run log, never into
+/// the report.
 fn dem_impact(
     p: &coupling::DemImpactParams,
     inputs: &Inputs,
@@ -258,7 +259,8 @@ fn dem_impact(
         Some(c) => c.material.clone(),
         None => spec.material.clone(),
     };
-    let (r, times) = coupling::dem_impact(p, &spec, &material).map_err(coupling_error)?;
+    let mut obs = super::dem::observer::RunnerObserver::progress_only(sink, String::new());
+    let (r, times) = coupling::dem_impact(p, &spec, &material, &mut obs).map_err(coupling_error)?;
     sink.phase_times("dem.impact", &super::dem::observer::phase_list(&times));
     Ok(r)
 }

@@ -3,11 +3,12 @@
 //! bars through their characteristic impedances ([`crate::DemInBar`]).
 
 use frostrock_params::Validate;
+use std::cell::RefCell;
 use std::sync::{Arc, Mutex};
 
 use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
 use frostrock_dem::solver::PhaseTimes;
-use frostrock_dem::{MaterialParams, Specimen};
+use frostrock_dem::{DemObserver, MaterialParams, Specimen};
 use frostrock_shpb::sim::{self, ImpactError, ImpactParamsWith, ImpactReport};
 
 /// The `shpb.impact` params of a bar that may hold a DEM specimen: its `dem`
@@ -30,13 +31,16 @@ pub enum CouplingError {
 /// The impact of `p` with `spec` (bonds and contacts of `material`) between
 /// the bar faces. The specimen table's length, diameter and density are
 /// replaced by the DEM cylinder's (its modulus only sets the record length),
-/// and the `dem` table's knobs are the coupling's. Returns the report and
+/// and the `dem` table's knobs are the coupling's. The bar steps of each
+/// pass go to `obs` as its progress (stage `shpb.impact`; with dispersion
+/// the count starts again for the second pass). Returns the report and
 /// the DEM solver's wall-clock phase times (for the run log, not the
 /// artifact).
 pub fn dem_impact(
     p: &DemImpactParams,
     spec: &Specimen,
     material: &MaterialParams,
+    obs: &mut dyn DemObserver,
 ) -> Result<(ImpactReport, PhaseTimes), CouplingError> {
     let bad = CouplingError::BadInput;
     material
@@ -57,9 +61,17 @@ pub fn dem_impact(
     let bp = p.dem.clone().unwrap_or_default();
     bp.validate_at("dem").map_err(|e| bad(e.to_string()))?;
     let times = Arc::new(Mutex::new(PhaseTimes::default()));
-    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
+    let obs = RefCell::new(obs);
+    let report = |done: u64, steps: u64, bar_time_s: f64| {
+        obs.borrow_mut()
+            .progress("shpb.impact", done, Some(steps), bar_time_s)
+    };
+    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen + '_>, String> {
         BarCoupledSpecimen::new(spec, material, c.z1, c.z2, c.dt_s, &bp)
-            .map(|s| Box::new(DemInBar::new(s, times.clone())) as Box<dyn sim::Specimen>)
+            .map(|s| {
+                Box::new(DemInBar::new(s, times.clone()).reporting(&report, c))
+                    as Box<dyn sim::Specimen>
+            })
             .map_err(|e| e.to_string())
     };
     let mut r = sim::impact_with(&p, &mut make)?;

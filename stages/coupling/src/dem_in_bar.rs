@@ -1,27 +1,34 @@
 //! The DEM specimen in the bar: the DEM crate's [`BarCoupledSpecimen`]
 //! behind the bar crate's [`Specimen`] trait (neither crate knows the other),
 //! and its outcome turned into the bar crate's plain [`SpecimenOutcome`].
+//! Its progress is the bar step count of the pass ([`DemInBar::reporting`]).
 
 use std::sync::{Arc, Mutex};
 
 use frostrock_dem::impact::{BarCoupledSpecimen, DemImpactOutcome};
 use frostrock_dem::solver::PhaseTimes;
-use frostrock_shpb::sim::specimen::{Faces, Specimen};
+use frostrock_shpb::sim::specimen::{Coupling, Faces, Specimen};
 use frostrock_shpb::sim::{
     EnergySplit, FractalSummary, FragmentRow, FragmentSummary, SpecimenOutcome,
 };
 
+/// Told the bar steps done of a pass: (done, steps of the pass, bar time
+/// reached in s).
+pub type StepReport<'a> = &'a dyn Fn(u64, u64, f64);
+
 /// A bar-coupled DEM specimen as a bar-side specimen model. A DEM failure is
 /// kept and reported through [`Specimen::error`] (the bar loop then stops);
 /// the faces of that step are zero.
-pub struct DemInBar {
+pub struct DemInBar<'a> {
     inner: Option<BarCoupledSpecimen>,
     error: Option<String>,
     damage: f64,
     times: Arc<Mutex<PhaseTimes>>,
+    /// Where steps are reported, the pass's coupling and the steps done.
+    report: Option<(StepReport<'a>, Coupling, u64)>,
 }
 
-impl DemInBar {
+impl<'a> DemInBar<'a> {
     /// Wrap a coupled specimen; its solver's phase times are copied into
     /// `times` when the outcome is taken (wall-clock, for the run log only).
     pub fn new(inner: BarCoupledSpecimen, times: Arc<Mutex<PhaseTimes>>) -> Self {
@@ -30,12 +37,23 @@ impl DemInBar {
             error: None,
             damage: 0.0,
             times,
+            report: None,
         }
+    }
+
+    /// Report each bar step of the pass of `c` to `report`.
+    pub fn reporting(mut self, report: StepReport<'a>, c: Coupling) -> Self {
+        self.report = Some((report, c, 0));
+        self
     }
 }
 
-impl Specimen for DemInBar {
+impl Specimen for DemInBar<'_> {
     fn step(&mut self, a: f64, b: f64) -> Faces {
+        if let Some((report, c, done)) = &mut self.report {
+            *done += 1;
+            report(*done, c.steps, *done as f64 * c.dt_s);
+        }
         let Some(s) = self.inner.as_mut() else {
             return Faces::default();
         };

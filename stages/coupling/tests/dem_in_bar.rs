@@ -3,6 +3,8 @@
 //! and the bar record's energy balance E_i − E_r − E_t equals the work the
 //! faces did on the DEM, which the mechanism split accounts for.
 
+use std::cell::Cell;
+
 use frostrock_dem::impact::{bar_geometry, BarCoupledSpecimen, BarCouplingParams};
 use frostrock_dem::{pack, ucs, MaterialParams, PackParams, PairKind, Specimen, UcsParams};
 use frostrock_energy::{wave_energy_j, IntegrationRule, WaveBar};
@@ -57,13 +59,29 @@ fn params(spec: &Specimen, modulus_pa: f64, model: SpecimenModel) -> ImpactParam
     p
 }
 
+/// The impact of `p` on `spec`; checks that every bar step of the pass
+/// reached the progress report, with the pass's step count and bar time.
 fn run_dem(p: &ImpactParams, spec: &Specimen, m: &MaterialParams) -> ImpactReport {
-    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen>, String> {
+    let last = Cell::new((0u64, 0u64, 0.0f64));
+    let report = |done: u64, steps: u64, bar_time_s: f64| last.set((done, steps, bar_time_s));
+    let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen + '_>, String> {
         BarCoupledSpecimen::new(spec, m, c.z1, c.z2, c.dt_s, &BarCouplingParams::default())
-            .map(|s| Box::new(DemInBar::new(s, Default::default())) as Box<dyn sim::Specimen>)
+            .map(|s| {
+                Box::new(DemInBar::new(s, Default::default()).reporting(&report, c))
+                    as Box<dyn sim::Specimen>
+            })
             .map_err(|e| e.to_string())
     };
-    sim::impact_with(p, &mut make).unwrap()
+    let r = sim::impact_with(p, &mut make).unwrap();
+    let (done, steps, bar_time_s) = last.get();
+    let n = r.resolution.steps as u64;
+    assert_eq!((done, steps), (n, n));
+    let want_s = n as f64 * r.resolution.time_step_s;
+    assert!(
+        (bar_time_s - want_s).abs() <= 1e-12 * want_s,
+        "{bar_time_s} vs {want_s}"
+    );
+    r
 }
 
 /// Sample windows: incident pulse, reflected pulse (both at the incident

@@ -32,11 +32,12 @@ const MAX_STEPS: usize = 20_000_000;
 const MAX_WAVE_WORK: f64 = 4e9;
 
 /// A specimen model ready to run: (model, name that ran, cells, substeps, notes).
-type BuiltSpecimen = (Box<dyn Specimen>, String, usize, usize, Vec<String>);
+type BuiltSpecimen<'s> = (Box<dyn Specimen + 's>, String, usize, usize, Vec<String>);
 
 /// A caller-supplied specimen factory: given the bars' impedances and step,
-/// build the specimen model (called once, or twice with dispersion).
-pub type SpecimenFactory<'a> = dyn FnMut(Coupling) -> Result<Box<dyn Specimen>, String> + 'a;
+/// build the specimen model (called once, or twice with dispersion); the
+/// model may borrow what the factory borrows.
+pub type SpecimenFactory<'a> = dyn FnMut(Coupling) -> Result<Box<dyn Specimen + 'a>, String> + 'a;
 
 /// Simulate one SHPB impact with a built-in specimen model (`elastic`,
 /// `lumped`, `wave`); `dem` needs [`impact_with`].
@@ -52,9 +53,9 @@ pub fn impact<M: Validate>(params: &ImpactParamsWith<M>) -> Result<ImpactReport,
 /// [`Specimen::outcome`] lands in [`ImpactReport::specimen_outcome`]; a
 /// model that reports [`Specimen::error`] stops the run with
 /// [`ImpactError::Specimen`].
-pub fn impact_with<M: Validate>(
+pub fn impact_with<'a, M: Validate>(
     params: &ImpactParamsWith<M>,
-    make: &mut SpecimenFactory,
+    make: &mut SpecimenFactory<'a>,
 ) -> Result<ImpactReport, ImpactError> {
     if params.specimen_model != SpecimenModel::Dem {
         return Err(ImpactError::Param(ParamError::new(
@@ -68,9 +69,9 @@ pub fn impact_with<M: Validate>(
     simulate(params, Some(make))
 }
 
-fn simulate<M: Validate>(
+fn simulate<'a, M: Validate>(
     params: &ImpactParamsWith<M>,
-    mut external: Option<&mut SpecimenFactory>,
+    mut external: Option<&mut SpecimenFactory<'a>>,
 ) -> Result<ImpactReport, ImpactError> {
     params.validate()?;
     let mut notes = Vec::new();
@@ -169,8 +170,9 @@ fn simulate<M: Validate>(
         z1: inc.line.impedance_kg_s,
         z2: tr.line.impedance_kg_s,
         dt_s: dt,
+        steps: steps as u64,
     };
-    let mut build = || -> Result<BuiltSpecimen, ImpactError> {
+    let mut build = || -> Result<BuiltSpecimen<'a>, ImpactError> {
         let mut n = Vec::new();
         let area = sp.area_m2();
         Ok(match params.specimen_model {

@@ -55,7 +55,7 @@ impl LumpedSpecimen {
 
 impl Specimen for LumpedSpecimen {
     fn step(&mut self, a: f64, b: f64) -> Faces {
-        let Coupling { z1, z2, dt_s } = self.c;
+        let Coupling { z1, z2, dt_s, .. } = self.c;
         let q = 2.0 * a / z1 + 2.0 * b / z2;
         let c = 1.0 / z1 + 1.0 / z2;
         let g = self.length_m / (c * dt_s); // N per unit strain of the bar side
@@ -95,6 +95,7 @@ mod tests {
             z1: 8.0e4,
             z2: 8.0e4,
             dt_s: dt,
+            steps: 0,
         }
     }
 

@@ -30,7 +30,7 @@ pub struct Faces {
     pub v2: f64,
 }
 
-/// Impedances of the two bars and the bar time step.
+/// Impedances of the two bars, the bar time step and the pass's length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coupling {
     /// Incident bar impedance Z1 = ρ·C0·A, kg/s.
@@ -39,6 +39,9 @@ pub struct Coupling {
     pub z2: f64,
     /// Bar time step Δt, s.
     pub dt_s: f64,
+    /// Bar steps of one pass: [`Specimen::step`] is called this many times
+    /// unless the run stops early (a model may show it as its progress).
+    pub steps: u64,
 }
 
 /// One specimen model advanced one bar step at a time.

@@ -71,8 +71,10 @@ fn an_external_specimen_gives_the_record_of_the_same_builtin_model() {
     let sp = params(SpecimenModel::Elastic).specimen;
     let transit = sp.length_m() / sp.wave_speed_m_s();
     let mut calls = 0;
+    let mut pass_steps = 0;
     let mut make = |c: Coupling| -> Result<Box<dyn Specimen>, String> {
         calls += 1;
+        pass_steps = c.steps;
         let delay = (transit / c.dt_s).round() as usize;
         Ok(Box::new(Wrapped {
             inner: ElasticSpecimen::new(c, sp.impedance_kg_s(), delay),
@@ -90,6 +92,8 @@ fn an_external_specimen_gives_the_record_of_the_same_builtin_model() {
     );
     let o = dem.specimen_outcome.as_ref().unwrap();
     assert_eq!(o.resolution[0].1 as usize, dem.resolution.steps);
+    // The coupling told the model how many steps the pass has.
+    assert_eq!(pass_steps, dem.resolution.steps as u64);
     // The outcome is serialised for the external model only.
     assert!(serde_json::to_string(&dem)
         .unwrap()
