@@ -3,8 +3,8 @@
 //! files under the run directory with a `.pvd` series per kind, whose counts
 //! match the artifacts; `foxglove.SceneUpdate` messages on `/scene/<node>`
 //! that the independent Python `mcap` reader opens and validates against
-//! their schema; none of it on a cache hit; progress lines on a terminal
-//! and none with `--json`.
+//! their schema; none of it on a cache hit; progress bars on a terminal
+//! and none with `--json` or on a pipe.
 
 mod common;
 
@@ -215,31 +215,68 @@ fn on_a_terminal(dir: &Path, args: &str) -> Option<String> {
         .then(|| String::from_utf8_lossy(&o.stdout).into_owned())
 }
 
+/// Bar, spinner or cursor-control characters of a drawn progress bar.
+fn has_bar_characters(s: &str) -> bool {
+    s.contains(['█', '░', '\u{1b}']) || s.contains("ETA") || s.contains("steps/s")
+}
+
 #[test]
-fn progress_shows_on_a_terminal_and_never_with_json() {
+fn progress_shows_on_a_terminal_and_never_with_json_or_piped() {
     let dir = scratch("dem-progress");
     let file = root().join("tests/data/dem-outputs.toml");
+    let cache = dir.join("cache");
     let base = format!(
-        "run '{}' --no-cache --out '{}'",
+        "run '{}' --cache '{}' --out '{}'",
         file.display(),
+        cache.display(),
         dir.display()
     );
     let Some(plain) = on_a_terminal(&dir, &base) else {
         eprintln!("`script` not found: the terminal case is not tested");
         return;
     };
+    // The run bar with its ETA, and each DEM node's bar with its own step
+    // counter (`k/N`), rate and progress line.
     assert!(
-        plain.contains("dem.ucs step") && plain.contains("steps/s"),
-        "no progress line on a terminal: {plain}"
+        plain.contains(" nodes, ETA ") && plain.contains("steps/s"),
+        "no run bar on a terminal: {plain}"
     );
-    let json = on_a_terminal(&dir, &format!("{base} --json")).unwrap();
-    assert!(
-        !json.contains("steps/s") && !json.contains("dem.ucs step"),
-        "{json}"
-    );
+    for (node, line, total) in [
+        ("pack", "dem.pack, t = ", "/1500 "),
+        ("ucs", "dem.ucs, t = ", ""),
+    ] {
+        assert!(
+            plain.contains(&format!("  {node} ")) && plain.contains(line) && plain.contains(total),
+            "no bar of node {node}: {plain}"
+        );
+    }
+    let json = on_a_terminal(&dir, &format!("{base} --no-cache --json")).unwrap();
+    assert!(!has_bar_characters(&json), "{json}");
     let v: serde_json::Value =
         serde_json::from_str(json.trim()).expect("only JSON on the terminal");
     assert_eq!(v["nodes"].as_array().unwrap().len(), 2);
+    // Piped, with a DEM node computing: the summary only.
+    let o = frostrock(
+        &dir,
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--cache",
+            cache.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+            "--force",
+            "pack",
+        ],
+    );
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!has_bar_characters(&err), "progress on a pipe: {err}");
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("(1 computed, 1 from cache)"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
 }
 
 #[test]
