@@ -14,10 +14,11 @@
 //!   running node has already spent; unknown when no node of the kind has
 //!   been computed yet.
 //!
-//! One unknown node makes the run's estimate unknown ("ETA ?"). Within a
-//! wave the nodes go, in order, to whichever worker is free first (a
-//! running node holds its worker); the run's estimate is the sum of the
-//! waves' spans. A DEM stage's step total is an upper bound (a test stops
+//! Within a wave the nodes go, in order, to whichever worker is free first
+//! (a running node holds its worker); the run's estimate is the sum of the
+//! waves' spans. While some remaining nodes have no basis, the estimate
+//! leaves them out and is shown as a bound ("ETA ≥ 40s"); with no basis at
+//! all it is "ETA ?". A DEM stage's step total is an upper bound (a test stops
 //! at failure), so the estimate leans long.
 
 use std::collections::BTreeMap;
@@ -112,29 +113,48 @@ fn running_left(r: &Running, means: &BTreeMap<&str, f64>) -> Option<f64> {
     means.get(r.kind).map(|m| (m - r.elapsed_s).max(0.0))
 }
 
-/// Wall seconds until the run ends, or None while a remaining node has no
-/// basis for an estimate.
-pub fn remaining_s(s: &Snapshot) -> Option<f64> {
+/// The run's remaining wall time as far as there is a basis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// Seconds until the nodes with an estimate have ended.
+    pub seconds: f64,
+    /// Remaining nodes without one (left out of `seconds`).
+    pub without_basis: usize,
+}
+
+/// The run's remaining wall time, leaving out the nodes without a basis.
+pub fn estimate(s: &Snapshot) -> Estimate {
     let means = kind_means(&s.finished);
     let workers = s.workers.max(1);
+    let mut without_basis = 0;
+    let mut known = |left: Option<f64>| {
+        without_basis += left.is_none() as usize;
+        left
+    };
     // Per wave: the loads of its running nodes, then its queued nodes.
     let mut waves: BTreeMap<usize, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     for r in &s.running {
-        waves
-            .entry(r.wave)
-            .or_default()
-            .0
-            .push(running_left(r, &means)?);
+        let w = waves.entry(r.wave).or_default();
+        w.0.extend(known(running_left(r, &means)));
     }
     for q in &s.queued {
-        waves.entry(q.wave).or_default().1.push(*means.get(q.kind)?);
+        let w = waves.entry(q.wave).or_default();
+        w.1.extend(known(means.get(q.kind).copied()));
     }
-    Some(
-        waves
+    Estimate {
+        seconds: waves
             .into_values()
             .map(|(running, queued)| wave_span(running, &queued, workers))
             .sum(),
-    )
+        without_basis,
+    }
+}
+
+/// Wall seconds until the run ends, or None while a remaining node has no
+/// basis for an estimate.
+pub fn remaining_s(s: &Snapshot) -> Option<f64> {
+    let e = estimate(s);
+    (e.without_basis == 0).then_some(e.seconds)
 }
 
 /// Seconds until the last node of a wave ends: `workers` workers, the busy
@@ -154,11 +174,13 @@ fn wave_span(mut busy: Vec<f64>, queued: &[f64], workers: usize) -> f64 {
     busy.into_iter().fold(0.0, f64::max)
 }
 
-/// `ETA 3m05s`, or `ETA ?` without an estimate.
-pub fn eta_text(remaining_s: Option<f64>) -> String {
-    match remaining_s {
-        Some(s) => format!("ETA {}", short_duration(s)),
-        None => "ETA ?".to_string(),
+/// `ETA 3m05s`; `ETA ≥ 3m05s` while some nodes have no basis; `ETA ?`
+/// with none that has.
+pub fn eta_text(e: Option<Estimate>) -> String {
+    match e {
+        Some(e) if e.without_basis == 0 => format!("ETA {}", short_duration(e.seconds)),
+        Some(e) if e.seconds > 0.0 => format!("ETA ≥ {}", short_duration(e.seconds)),
+        _ => "ETA ?".to_string(),
     }
 }
 
@@ -293,6 +315,26 @@ mod tests {
     }
 
     #[test]
+    fn nodes_without_a_basis_are_left_out_and_counted() {
+        // A DEM impact 3000 of 10000 bar steps in at 700 steps/s (10 s to
+        // go), then a processing and an energy node never timed.
+        let s = Snapshot {
+            running: vec![counting("shpb.impact", 3000, Some(10000), Some(700.0))],
+            queued: vec![queued("shpb.process", 1), queued("energy.balance", 2)],
+            workers: 2,
+            ..Default::default()
+        };
+        assert_eq!(
+            estimate(&s),
+            Estimate {
+                seconds: 10.0,
+                without_basis: 2
+            }
+        );
+        assert_eq!(remaining_s(&s), None);
+    }
+
+    #[test]
     fn a_running_node_without_a_count_goes_by_its_kind_less_its_time() {
         let s = Snapshot {
             finished: vec![done("pore.invert", Some(30.0))],
@@ -343,7 +385,16 @@ mod tests {
         assert_eq!(short_duration(7620.0), "2h07m");
         assert_eq!(short_duration(7561.0), "2h07m");
         assert_eq!(short_duration(3.0 * 86400.0 + 4.0 * 3600.0), "3d04h");
+        let e = |seconds, without_basis| {
+            Some(Estimate {
+                seconds,
+                without_basis,
+            })
+        };
         assert_eq!(eta_text(None), "ETA ?");
-        assert_eq!(eta_text(Some(20.0)), "ETA 20s");
+        assert_eq!(eta_text(e(20.0, 0)), "ETA 20s");
+        assert_eq!(eta_text(e(20.0, 2)), "ETA ≥ 20s");
+        assert_eq!(eta_text(e(0.0, 2)), "ETA ?");
+        assert_eq!(eta_text(e(0.0, 0)), "ETA 0s");
     }
 }

@@ -6,7 +6,7 @@
 //! Only made when stderr is a terminal: a piped run draws nothing and
 //! keeps no progress state. Nothing here enters a log, artifact or key.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap, VecDeque};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
@@ -20,19 +20,47 @@ use crate::pipeline::Plan;
 /// How often the ETA is recomputed and the bars redrawn between reports.
 const TICK: Duration = Duration::from_secs(1);
 
-/// A node's step counter since its current phase began (a counter that
-/// goes back, as in the next calibration trial, starts a new phase).
+/// How far back a node's step rate is measured: a stage whose steps slow
+/// down (a DEM impact once the pulse arrives) shows its recent rate.
+const RATE_WINDOW: Duration = Duration::from_secs(10);
+
+/// A node's step counter in its current phase (a counter that goes back,
+/// as in the next calibration trial, starts a new phase).
 struct Count {
-    first: (Instant, u64),
-    last: (Instant, u64),
+    /// Reports (time, steps done), the oldest being the phase's first or
+    /// the last one at least [`RATE_WINDOW`] before the newest.
+    reports: VecDeque<(Instant, u64)>,
     total: Option<u64>,
 }
 
 impl Count {
-    /// Steps per second over the phase so far (None before two reports).
+    fn new(at: Instant, done: u64, total: Option<u64>) -> Self {
+        Count {
+            reports: VecDeque::from([(at, done)]),
+            total,
+        }
+    }
+
+    fn push(&mut self, at: Instant, done: u64) {
+        self.reports.push_back((at, done));
+        while self.reports.len() > 2 && at.duration_since(self.reports[1].0) >= RATE_WINDOW {
+            self.reports.pop_front();
+        }
+    }
+
+    fn first(&self) -> (Instant, u64) {
+        self.reports[0]
+    }
+
+    fn last(&self) -> (Instant, u64) {
+        self.reports[self.reports.len() - 1]
+    }
+
+    /// Steps per second over the window (None before two reports).
     fn rate_per_s(&self) -> Option<f64> {
-        let dt = self.last.0.duration_since(self.first.0).as_secs_f64();
-        (dt > 0.0).then(|| self.last.1.saturating_sub(self.first.1) as f64 / dt)
+        let ((t0, s0), (t1, s1)) = (self.first(), self.last());
+        let dt = t1.duration_since(t0).as_secs_f64();
+        (dt > 0.0).then(|| s1.saturating_sub(s0) as f64 / dt)
     }
 }
 
@@ -80,10 +108,10 @@ impl Board {
                     wave,
                     elapsed_s: now.duration_since(r.started).as_secs_f64(),
                     steps: r.count.as_ref().map(|c| eta::Steps {
-                        done: c.last.1,
+                        done: c.last().1,
                         total: c.total,
                         rate_per_s: c.rate_per_s(),
-                        age_s: now.duration_since(c.last.0).as_secs_f64(),
+                        age_s: now.duration_since(c.last().0).as_secs_f64(),
                     }),
                 }),
             }
@@ -92,7 +120,7 @@ impl Board {
     }
 
     fn eta_text(&self) -> String {
-        eta::eta_text(eta::remaining_s(&self.snapshot(Instant::now())))
+        eta::eta_text(Some(eta::estimate(&self.snapshot(Instant::now()))))
     }
 }
 
@@ -215,16 +243,12 @@ impl RunProgress {
         };
         let now = Instant::now();
         let restyle = match &mut r.count {
-            Some(c) if done >= c.last.1 && total == c.total => {
-                c.last = (now, done);
+            Some(c) if done >= c.last().1 && total == c.total => {
+                c.push(now, done);
                 false
             }
             _ => {
-                r.count = Some(Count {
-                    first: (now, done),
-                    last: (now, done),
-                    total,
-                });
+                r.count = Some(Count::new(now, done, total));
                 true
             }
         };
@@ -344,7 +368,7 @@ mod tests {
                 panic!("not running")
             };
             let c = r.count.as_ref().unwrap();
-            assert_eq!((c.first.1, c.last.1), (5, 5));
+            assert_eq!((c.first().1, c.last().1), (5, 5));
             assert_eq!(c.rate_per_s(), None);
         }
         p.finished(src1, Some(10.0));
@@ -372,13 +396,19 @@ mod tests {
     }
 
     #[test]
-    fn the_rate_is_over_the_phase_so_far() {
+    fn the_rate_is_over_the_last_ten_seconds_of_the_phase() {
         let t0 = Instant::now();
-        let c = Count {
-            first: (t0, 100),
-            last: (t0 + Duration::from_secs(4), 300),
-            total: Some(1000),
-        };
+        let at = |s: u64| t0 + Duration::from_secs(s);
+        let mut c = Count::new(t0, 100, Some(10_000));
+        c.push(at(4), 300);
         assert_eq!(c.rate_per_s(), Some(50.0));
+        // 200 steps/s until 5 s, then 100 steps/s: 10 s on, the window
+        // holds the slower steps only.
+        let mut c = Count::new(t0, 0, Some(10_000));
+        for (s, done) in [(5, 1000), (10, 1500), (20, 2500)] {
+            c.push(at(s), done);
+        }
+        assert_eq!(c.rate_per_s(), Some(100.0));
+        assert_eq!(c.reports.len(), 2);
     }
 }

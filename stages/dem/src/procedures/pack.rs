@@ -164,7 +164,7 @@ pub fn pack(
         }
     }
     let steps_after_expansion = s.state.step;
-    let servo = servo(&mut s, params, cyl)?;
+    let servo = servo(&mut s, params, cyl, obs)?;
     let p_now = servo.mean_pa;
     let radius_factor = grow_to * servo.radius_factor;
     notes.push(format!(

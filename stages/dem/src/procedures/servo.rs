@@ -27,6 +27,7 @@
 //!    tolerance. The details are on `servo`.
 
 use crate::error::DemError;
+use crate::observer::DemObserver;
 use crate::particles::PairKind;
 use crate::procedures::pack_params::PackParams;
 use crate::solver::measure::{affine_mean_stress_pa, affine_strain_for, settle_mean_stress};
@@ -95,19 +96,27 @@ fn transit_steps(s: &Solver, height_m: f64) -> u64 {
 /// mean lies within the tolerance. Near jamming the stress keeps creeping
 /// down at fixed radii (measured at 8,000 particles: 20–35 % a window at
 /// 0.1 MPa, frictionless or not), so the drift of the last window is reported.
+/// Its steps go to `obs` after each window (stage `dem.pack.servo`, no total
+/// known ahead).
 pub(crate) fn servo(
     s: &mut Solver,
     params: &PackParams,
     cyl: Cylinder,
+    obs: &mut dyn DemObserver,
 ) -> Result<ServoOutcome, DemError> {
+    let start = s.state.step;
+    let mut report =
+        |s: &Solver| obs.progress("dem.pack.servo", s.state.step - start, None, s.state.time_s);
     let v = cyl.volume_m3();
     let target = params.isotropic_stress_mpa * 1e6;
     let tol = params.stress_tolerance * target;
     let window = (SERVO_WINDOW_TRANSITS * transit_steps(s, cyl.height_m)).max(50);
     let first = settle_mean_stress(s, v, window, target, 0.0, f64::INFINITY, window)?;
+    report(s);
     let band = 0.05 * first.mean_pa.max(target);
     let cap = SERVO_MAX_WINDOWS * window;
     let mut st = settle_mean_stress(s, v, window, target, band, f64::INFINITY, cap)?;
+    report(s);
     let mut x = 0.0f64; // ln of the radius factor applied so far
     let mut rounds = 0u32;
     let mut last: Option<(f64, f64, f64)> = None; // (ln f, p̄, aimed p̄)
@@ -154,6 +163,7 @@ pub(crate) fn servo(
         s.state.refresh_contact_coefficients();
         // Two windows, never "settled" (band −1): the second is the measure.
         st = settle_mean_stress(s, v, window, target, -1.0, f64::INFINITY, 2 * window)?;
+        report(s);
     };
     Ok(ServoOutcome {
         mean_pa: st.mean_pa,
