@@ -278,20 +278,17 @@ impl RunProgress {
     }
 
     /// Node `id` ended, its stage having computed for `computed_s` seconds
-    /// (None: a cache hit, a failure or a skip): its bar goes.
+    /// (None: a cache hit, a failure or a skip): its bar goes. The ETA is
+    /// left to the ticker: recomputing it (a pass over all nodes) at each
+    /// of a large plan's cache hits would cost n² in all.
     pub fn finished(&self, id: &str, computed_s: Option<f64>) {
         let Some(&i) = self.index.get(id) else { return };
-        let (old, text) = {
-            let mut board = self.board();
-            let old = std::mem::replace(&mut board.nodes[i], Node::Done(computed_s));
-            (old, board.eta_text())
-        };
+        let old = std::mem::replace(&mut self.board().nodes[i], Node::Done(computed_s));
         if let Node::Running(r) = old {
             r.bar.finish_and_clear();
             self.multi.remove(&r.bar);
         }
         self.top.inc(1);
-        self.top.set_message(text);
     }
 
     /// Stop the ticker and clear the bars.
