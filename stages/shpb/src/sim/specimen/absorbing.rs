@@ -45,6 +45,7 @@ mod tests {
             z1: 2.0,
             z2: 3.0,
             dt_s: 1e-7,
+            steps: 10,
         };
         let f = AbsorbingFaces::new(c).step(5.0, -1.5);
         // Outgoing waves N - a and N - b are zero; the characteristics hold.
