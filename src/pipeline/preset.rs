@@ -7,7 +7,7 @@
 //! of exactly the nodes whose params it changes.
 
 use super::diag::Diagnostic;
-use super::model::{NodeDecl, PipelineDecl, Source};
+use super::model::{PipelineDecl, Source};
 use super::tree::{Entry, Kind, Span, Val};
 
 /// One `[preset.NAME]` table.
@@ -220,15 +220,11 @@ pub fn apply(decl: &mut PipelineDecl, name: &str) -> Result<(), String> {
     };
     for (id, _, table) in &p.nodes {
         if let Some(node) = decl.nodes.iter_mut().find(|n| n.id == *id) {
-            merge_node(node, table);
+            merge(&mut node.params, table);
         }
     }
     decl.preset = Some(name.to_string());
     Ok(())
-}
-
-fn merge_node(node: &mut NodeDecl, over: &Val) {
-    merge(&mut node.params, over);
 }
 
 /// Merge `over` into `base`: tables key by key (recursively), anything else
