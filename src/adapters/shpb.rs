@@ -143,7 +143,7 @@ impl TypedStage for Impact {
     /// Own version 2 (with dispersion the specimen runs once, on the bars'
     /// own impact-end wave), plus the DEM solver's (the `dem` specimen model
     /// runs it).
-    const VERSION: &'static str = concat!("2-dem", super::dem::dem_solver_version!());
+    const VERSION: &'static str = concat!("3-dem", super::dem::dem_solver_version!());
     const ABOUT: &'static str = "simulate a Hopkinson-bar impact: gas gun, striker, exact elastic bars, elastic/lumped/wave specimen; gives a lab-shaped bar record plus the true face history";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec {

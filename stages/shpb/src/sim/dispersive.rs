@@ -92,6 +92,34 @@ pub fn incident_at_face(
     }
 }
 
+/// Level, relative to the drive's peak, below which the dispersed drive
+/// ahead of its front is zeroed ([`quiet_front`]).
+pub const QUIET_DRIVE: f64 = 1e-4;
+
+/// Zero the drive ahead of its front: every step before the first whose
+/// magnitude reaches [`QUIET_DRIVE`] of the drive's peak. Returns that step
+/// (0 for a drive without any, or one that starts loud).
+///
+/// The first-mode dispersion is a phase filter on each frequency, so the
+/// propagated pulse has a tail running ahead of its front: on the study's
+/// 2 m bar it is 4.5e-6 of the peak 50 µs before the C0 arrival and smooth
+/// from ~10 µs before it. Left in, that tail starts a coupled specimen at
+/// the first step (a DEM specimen steps whenever its drive is not exactly
+/// zero), 35 % of an impact's steps spent on a specimen at rest. Cut at
+/// 1e-4 of the peak it stands still until the front.
+pub fn quiet_front(drive: &mut [f64]) -> usize {
+    let peak = drive.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if peak == 0.0 {
+        return 0;
+    }
+    let front = drive
+        .iter()
+        .position(|x| x.abs() >= QUIET_DRIVE * peak)
+        .unwrap_or(0);
+    drive[..front].iter_mut().for_each(|x| *x = 0.0);
+    front
+}
+
 /// Whether the impact end was a free end for everything the specimen sent
 /// back: no contact force from the first step a wave from the face can
 /// reach it (`2·n_i`) on. The striker has then left the bar, and the wave
@@ -175,6 +203,22 @@ mod tests {
         assert_eq!(specimen_passes(3 * 3_868 + 1, 3_868), 2);
         assert_eq!(specimen_passes(5 * 3_868 + 1, 3_868), 3);
         assert_eq!(specimen_passes(100, 3_868), 1);
+    }
+
+    #[test]
+    fn quiet_front_zeroes_only_what_lies_below_the_level_ahead_of_the_front() {
+        let mut d = vec![1e-7, -2e-6, 5e-5, 2e-4, 1.0, 3e-5, -1e-6, 0.0];
+        assert_eq!(quiet_front(&mut d), 3);
+        assert_eq!(
+            d,
+            vec![0.0, 0.0, 0.0, 2e-4, 1.0, 3e-5, -1e-6, 0.0],
+            "the tail behind the front stays"
+        );
+        let mut loud = vec![0.5, 1.0];
+        assert_eq!(quiet_front(&mut loud), 0);
+        assert_eq!(loud, vec![0.5, 1.0]);
+        let mut silent = vec![0.0; 4];
+        assert_eq!(quiet_front(&mut silent), 0);
     }
 
     #[test]

@@ -15,8 +15,8 @@ use super::assemble::{finish, FinishInfo};
 use super::bars::{run, Line, RunOutput, RunSetup};
 use super::contact::ImpactEnd;
 use super::dispersive::{
-    drive_change, impact_end_free, incident_at_face, incident_channel, specimen_passes,
-    transmission_channel, DispersiveBar,
+    drive_change, impact_end_free, incident_at_face, incident_channel, quiet_front,
+    specimen_passes, transmission_channel, DispersiveBar, QUIET_DRIVE,
 };
 use super::error::{ImpactError, ParamError};
 use super::grid::grid_bar;
@@ -328,6 +328,7 @@ fn simulate<'a, M: Validate>(
             .right;
         let passes = specimen_passes(steps, inc.line.cells);
         let mut at_face = incident_at_face(&r0, None, &dinc);
+        let front = quiet_front(&mut at_face);
         let mut k = 0;
         let (out, settled) = loop {
             end = new_end();
@@ -342,7 +343,8 @@ fn simulate<'a, M: Validate>(
             if let Some(e) = &out.specimen_error {
                 return Err(ImpactError::Specimen(e.clone()));
             }
-            let next = incident_at_face(&r0, Some(&out), &dinc);
+            let mut next = incident_at_face(&r0, Some(&out), &dinc);
+            quiet_front(&mut next);
             let settled = drive_change(&at_face, &next);
             k += 1;
             if k == passes {
@@ -368,6 +370,12 @@ fn simulate<'a, M: Validate>(
                 "the striker was still on the bar when the specimen's waves came back: after their second arrival \
                  at the impact end they are dispersed only from the impact end to the gauge"
             }
+        ));
+        notes.push(format!(
+            "dispersion: the dispersed incident pulse stays below {QUIET_DRIVE:.0e} of its peak until {:.1} µs \
+             (its C0 arrival {:.1} µs), zero before: the specimen stands still until then",
+            front as f64 * dt * 1e6,
+            inc.line.cells as f64 * dt * 1e6
         ));
         notes.push(format!(
             "dispersion: the specimen ran {k} time{} on the dispersed incident pulse; what it sent back would change \

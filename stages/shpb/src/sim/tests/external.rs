@@ -152,3 +152,64 @@ fn a_failing_or_missing_external_model_is_an_error() {
         Err(ImpactError::Param(_))
     ));
 }
+
+/// The elastic delay line, noting the first step whose drive is not zero.
+struct FirstDrive {
+    inner: ElasticSpecimen,
+    step: usize,
+    first: std::rc::Rc<std::cell::Cell<Option<usize>>>,
+}
+
+impl Specimen for FirstDrive {
+    fn step(&mut self, a: f64, b: f64) -> Faces {
+        if (a != 0.0 || b != 0.0) && self.first.get().is_none() {
+            self.first.set(Some(self.step));
+        }
+        self.step += 1;
+        self.inner.step(a, b)
+    }
+    fn max_damage(&self) -> f64 {
+        0.0
+    }
+    fn error(&self) -> Option<String> {
+        None
+    }
+    fn outcome(&mut self) -> Option<SpecimenOutcome> {
+        None
+    }
+}
+
+#[test]
+fn a_dispersed_drive_is_zero_until_its_front_nears_the_face() {
+    // The first-mode phase filter leaves a tail ahead of the front; a DEM
+    // specimen steps whenever its drive is not exactly zero, so the tail
+    // would have it stepping from t = 0 (`quiet_front`).
+    let mut p = params(SpecimenModel::Dem);
+    p.dispersion = true;
+    let sp = p.specimen.clone();
+    let first = std::rc::Rc::new(std::cell::Cell::new(None));
+    let mut dt = 0.0;
+    let mut make = |c: Coupling| -> Result<Box<dyn Specimen>, String> {
+        dt = c.dt_s;
+        Ok(Box::new(FirstDrive {
+            inner: ElasticSpecimen::new(c, sp.impedance_kg_s(), 10),
+            step: 0,
+            first: first.clone(),
+        }))
+    };
+    let r = impact_with(&p, &mut make).unwrap();
+    let bar = p.incident_bar.props();
+    let transit = (bar.length_m / (bar.wave_speed_m_s() * dt)).round();
+    let front = first.get().expect("the pulse reaches the face") as f64;
+    assert!(
+        front > 0.85 * transit && front <= transit,
+        "first drive at step {front}, C0 arrival at {transit}"
+    );
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.contains("stays below 1e-4 of its peak")),
+        "{:?}",
+        r.notes
+    );
+}
