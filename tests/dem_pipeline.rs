@@ -70,3 +70,46 @@ fn calibration_trials_are_cached_and_a_rerun_is_free() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Cache entries (one `KEY.json` a node or sub-computation, beside its
+/// `.meta.json` and `.lock`).
+fn entries(cache: &std::path::Path) -> usize {
+    std::fs::read_dir(cache)
+        .unwrap()
+        .flatten()
+        .flat_map(|sub| std::fs::read_dir(sub.path()).into_iter().flatten().flatten())
+        .filter(|f| {
+            let n = f.file_name().to_string_lossy().into_owned();
+            n.ends_with(".json") && !n.ends_with(".meta.json")
+        })
+        .count()
+}
+
+#[test]
+fn a_calibration_trial_of_the_specimens_own_material_is_the_plain_ucs_entry() {
+    let dir = scratch("dem-shared-trial");
+    let file = root().join("tests/data/dem-shared-trial.toml");
+    let cache = dir.join("cache");
+    let (f, c, out) = (
+        file.to_str().unwrap(),
+        cache.to_str().unwrap(),
+        dir.to_str().unwrap(),
+    );
+    // One worker: `ucs` (first in the file) finishes before `cal` starts.
+    let run = run_json(
+        &dir,
+        &["run", f, "--json", "--cache", c, "--out", out, "-j", "1"],
+        0,
+    );
+    assert_eq!(misses(&run).len(), 3);
+    // pack, ucs, cal: the calibration's one trial is ucs's entry, not a
+    // fourth (the UCS test ran once).
+    assert_eq!(entries(&cache), 3);
+    let log = run["log"].as_str().unwrap();
+    let ucs = run_json(&dir, &["inspect", log, "--node", "ucs", "--json"], 0);
+    let cal = run_json(&dir, &["inspect", log, "--node", "cal", "--json"], 0);
+    let trials = cal["trials"].as_array().unwrap();
+    assert_eq!(trials.len(), 1);
+    assert_eq!(trials[0]["peak_stress_pa"], ucs["peak_stress_pa"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -281,14 +281,18 @@ impl TypedStage for Calibrate {
                 .unwrap_or_else(|| spec.material.clone()),
         };
         dem::calibrate_by(p, &base, |material, k| {
-            // The specimen's own material is no override: the trial then
-            // has the key of the plain dem.ucs node on it.
+            // The specimen's own material is no override, and the trial is
+            // keyed with a plain node's default output choices (which do
+            // not change the artifact): a trial of the specimen's own
+            // material then shares its entry with a plain dem.ucs node on
+            // that specimen (the study's `ucs` and `per_state` run the same
+            // first UCS test once).
             let ucs = UcsParams {
                 material: (material != spec.material).then_some(material),
                 ..p.ucs.clone()
             };
-            let canonical =
-                serde_json::to_value(&ucs).map_err(|e| StageError::failed(e.to_string()))?;
+            let canonical = serde_json::to_value(WithOutputs::new(&ucs))
+                .map_err(|e| StageError::failed(e.to_string()))?;
             let (a, _hit) = ctx.memo.node(
                 &SubNode {
                     kind: Ucs::KIND,
