@@ -77,7 +77,12 @@ fn entries(cache: &std::path::Path) -> usize {
     std::fs::read_dir(cache)
         .unwrap()
         .flatten()
-        .flat_map(|sub| std::fs::read_dir(sub.path()).into_iter().flatten().flatten())
+        .flat_map(|sub| {
+            std::fs::read_dir(sub.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+        })
         .filter(|f| {
             let n = f.file_name().to_string_lossy().into_owned();
             n.ends_with(".json") && !n.ends_with(".meta.json")
