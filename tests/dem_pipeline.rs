@@ -74,17 +74,10 @@ fn calibration_trials_are_cached_and_a_rerun_is_free() {
 /// Cache entries (one `KEY.json` a node or sub-computation, beside its
 /// `.meta.json` and `.lock`).
 fn entries(cache: &std::path::Path) -> usize {
-    std::fs::read_dir(cache)
-        .unwrap()
-        .flatten()
-        .flat_map(|sub| {
-            std::fs::read_dir(sub.path())
-                .into_iter()
-                .flatten()
-                .flatten()
-        })
+    entry_files(cache)
+        .iter()
         .filter(|f| {
-            let n = f.file_name().to_string_lossy().into_owned();
+            let n = f.file_name().unwrap_or_default().to_string_lossy();
             n.ends_with(".json") && !n.ends_with(".meta.json")
         })
         .count()

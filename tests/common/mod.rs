@@ -136,19 +136,29 @@ pub fn python_summary(log: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// Every file in the entry folders of a cache.
+pub fn entry_files(cache: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(cache)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .flat_map(|sub| {
+            std::fs::read_dir(sub.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+        })
+        .map(|f| f.path())
+        .collect()
+}
+
 /// Temp files (`.<name>.tmp.<pid>...`) in the entry folders of a cache.
 pub fn temp_files(cache: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for sub in std::fs::read_dir(cache).into_iter().flatten().flatten() {
-        for f in std::fs::read_dir(sub.path())
-            .into_iter()
-            .flatten()
-            .flatten()
-        {
-            if f.file_name().to_string_lossy().contains(".tmp.") {
-                out.push(f.path());
-            }
-        }
-    }
-    out
+    entry_files(cache)
+        .into_iter()
+        .filter(|f| {
+            f.file_name()
+                .is_some_and(|n| n.to_string_lossy().contains(".tmp."))
+        })
+        .collect()
 }
