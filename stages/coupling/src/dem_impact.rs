@@ -69,8 +69,13 @@ pub fn dem_impact(
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen + '_>, String> {
         BarCoupledSpecimen::new(spec, material, c.z1, c.z2, c.dt_s, &bp)
             .map(|s| {
-                Box::new(DemInBar::new(s, times.clone()).reporting(&report, c))
-                    as Box<dyn sim::Specimen>
+                let d = DemInBar::new(s, times.clone(), c).reporting(&report);
+                let d = if bp.past_gauge_horizon {
+                    d
+                } else {
+                    d.stopping_at_gauge_horizon()
+                };
+                Box::new(d) as Box<dyn sim::Specimen>
             })
             .map_err(|e| e.to_string())
     };

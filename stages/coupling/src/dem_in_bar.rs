@@ -19,50 +19,106 @@ pub type StepReport<'a> = &'a dyn Fn(u64, u64, f64);
 /// A bar-coupled DEM specimen as a bar-side specimen model. A DEM failure is
 /// kept and reported through [`Specimen::error`] (the bar loop then stops);
 /// the faces of that step are zero.
+///
+/// With [`DemInBar::stopping_at_gauge_horizon`] the DEM is computed up to
+/// the coupling's gauge horizon only ([`Coupling::gauge_horizon_step`]):
+/// no face wave after it reaches a gauge within the record (but for the
+/// dispersion filter's faint reach into the record's last ~25 µs), and the
+/// faces then hold their last forces (their velocities from the bars'
+/// characteristics). The fragments, cracks and energy by mechanism are then
+/// those at the horizon.
 pub struct DemInBar<'a> {
     inner: Option<BarCoupledSpecimen>,
     error: Option<String>,
     damage: f64,
     times: Arc<Mutex<PhaseTimes>>,
-    /// Where steps are reported, the pass's coupling and the steps done.
-    report: Option<(StepReport<'a>, Coupling, u64)>,
+    coupling: Coupling,
+    /// Bar steps done of the pass.
+    done: u64,
+    /// Stop computing the DEM after the gauge horizon.
+    stop_at_horizon: bool,
+    /// The face forces of the last computed step, N.
+    last_forces: (f64, f64),
+    /// Face forces held after the stop, N (incident face, transmission face).
+    held: Option<(f64, f64)>,
+    /// Where steps are reported.
+    report: Option<StepReport<'a>>,
 }
 
 impl<'a> DemInBar<'a> {
-    /// Wrap a coupled specimen; its solver's phase times are copied into
-    /// `times` when the outcome is taken (wall-clock, for the run log only).
-    pub fn new(inner: BarCoupledSpecimen, times: Arc<Mutex<PhaseTimes>>) -> Self {
+    /// Wrap a coupled specimen for a pass of `coupling`; its solver's phase
+    /// times are copied into `times` when the outcome is taken (wall-clock,
+    /// for the run log only). The DEM runs every bar step of the pass.
+    pub fn new(
+        inner: BarCoupledSpecimen,
+        times: Arc<Mutex<PhaseTimes>>,
+        coupling: Coupling,
+    ) -> Self {
         DemInBar {
             inner: Some(inner),
             error: None,
             damage: 0.0,
             times,
+            coupling,
+            done: 0,
+            stop_at_horizon: false,
+            last_forces: (0.0, 0.0),
+            held: None,
             report: None,
         }
     }
 
-    /// Report each bar step of the pass of `c` to `report`.
-    pub fn reporting(mut self, report: StepReport<'a>, c: Coupling) -> Self {
-        self.report = Some((report, c, 0));
+    /// Report each bar step of the pass to `report`.
+    pub fn reporting(mut self, report: StepReport<'a>) -> Self {
+        self.report = Some(report);
         self
+    }
+
+    /// Compute the DEM up to the gauge horizon only (see the type's doc).
+    pub fn stopping_at_gauge_horizon(mut self) -> Self {
+        self.stop_at_horizon = true;
+        self
+    }
+
+    /// Bar steps the DEM was computed over.
+    fn computed_steps(&self) -> u64 {
+        if self.held.is_some() {
+            self.coupling.gauge_horizon_step + 1
+        } else {
+            self.done
+        }
     }
 }
 
 impl Specimen for DemInBar<'_> {
     fn step(&mut self, a: f64, b: f64) -> Faces {
-        if let Some((report, c, done)) = &mut self.report {
-            *done += 1;
-            report(*done, c.steps, *done as f64 * c.dt_s);
+        let c = self.coupling;
+        let step = self.done;
+        self.done += 1;
+        if let Some(report) = self.report {
+            report(self.done, c.steps, self.done as f64 * c.dt_s);
+        }
+        if self.error.is_some() || self.inner.is_none() {
+            return Faces::default();
+        }
+        if self.stop_at_horizon && step > c.gauge_horizon_step && self.held.is_none() {
+            self.held = Some(self.last_forces);
+        }
+        if let Some((n1, n2)) = self.held {
+            return Faces {
+                n1,
+                v1: (2.0 * a - n1) / c.z1,
+                n2,
+                v2: (n2 - 2.0 * b) / c.z2,
+            };
         }
         let Some(s) = self.inner.as_mut() else {
             return Faces::default();
         };
-        if self.error.is_some() {
-            return Faces::default();
-        }
         match s.step(a, b) {
             Ok(f) => {
                 self.damage = s.broken_bond_fraction();
+                self.last_forces = (f.incident_force_n, f.transmission_force_n);
                 Faces {
                     n1: f.incident_force_n,
                     v1: f.incident_velocity_m_s,
@@ -84,9 +140,27 @@ impl Specimen for DemInBar<'_> {
         self.error.clone()
     }
     fn outcome(&mut self) -> Option<SpecimenOutcome> {
+        let computed = self.computed_steps();
+        let c = self.coupling;
+        let held = self.held.is_some();
         self.inner.take().map(|s| {
             *self.times.lock().unwrap_or_else(|e| e.into_inner()) = s.solver().times();
-            outcome(s.finish())
+            let mut o = outcome(s.finish());
+            let until_s = computed as f64 * c.dt_s;
+            o.resolution.push(("dem_end_time_s".into(), until_s));
+            if held {
+                o.notes.push(format!(
+                    "the DEM specimen was computed to {:.1} µs, the gauge horizon (the last moment a face's \
+                     wave reaches a gauge within the {:.1} µs record): its fragments, cracks and energy by \
+                     mechanism are those at that time; after it the faces hold their last forces (the truth \
+                     histories show them; the gauges do not see them but for a faint trace in the record's \
+                     last ~25 µs through the dispersion filter); dem.past_gauge_horizon = true computes it \
+                     to the record's end",
+                    until_s * 1e6,
+                    c.steps as f64 * c.dt_s * 1e6
+                ));
+            }
+            o
         })
     }
 }

@@ -62,13 +62,28 @@ fn params(spec: &Specimen, modulus_pa: f64, model: SpecimenModel) -> ImpactParam
 /// The impact of `p` on `spec`; checks that every bar step of the pass
 /// reached the progress report, with the pass's step count and bar time.
 fn run_dem(p: &ImpactParams, spec: &Specimen, m: &MaterialParams) -> ImpactReport {
+    run_dem_until(p, spec, m, false)
+}
+
+/// [`run_dem`], the DEM stopping at the gauge horizon when `horizon`.
+fn run_dem_until(
+    p: &ImpactParams,
+    spec: &Specimen,
+    m: &MaterialParams,
+    horizon: bool,
+) -> ImpactReport {
     let last = Cell::new((0u64, 0u64, 0.0f64));
     let report = |done: u64, steps: u64, bar_time_s: f64| last.set((done, steps, bar_time_s));
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen + '_>, String> {
         BarCoupledSpecimen::new(spec, m, c.z1, c.z2, c.dt_s, &BarCouplingParams::default())
             .map(|s| {
-                Box::new(DemInBar::new(s, Default::default()).reporting(&report, c))
-                    as Box<dyn sim::Specimen>
+                let d = DemInBar::new(s, Default::default(), c).reporting(&report);
+                let d = if horizon {
+                    d.stopping_at_gauge_horizon()
+                } else {
+                    d
+                };
+                Box::new(d) as Box<dyn sim::Specimen>
             })
             .map_err(|e| e.to_string())
     };
@@ -189,4 +204,94 @@ fn the_bar_energy_balance_equals_the_face_work_and_its_split() {
     let sum = e.broken_bonds_j + e.friction_j + e.damping_j + e.kinetic_j + e.elastic_j;
     assert!((w - sum).abs() < 0.05 * w.abs(), "split {sum} vs W {w}");
     assert!((w - sum - e.residual_j).abs() < 1e-9 * w.abs());
+}
+
+/// A value of the specimen outcome's resolution list.
+fn resolution(r: &ImpactReport, key: &str) -> f64 {
+    let o = r.specimen_outcome.as_ref().unwrap();
+    o.resolution
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| *v)
+        .unwrap_or_else(|| panic!("no {key} in {:?}", o.resolution))
+}
+
+#[test]
+fn stopping_at_the_gauge_horizon_keeps_the_record() {
+    // A shot that cracks the specimen, recorded every step; on the exact
+    // delay lines no face value after the horizon reaches a gauge within the
+    // record, so the record is the same to the bit, and the DEM runs the
+    // horizon's steps only.
+    let spec = specimen();
+    let mut p = params(&spec, 4e9, SpecimenModel::Dem);
+    p.striker_velocity_m_s = Some(15.0);
+    let all = run_dem(&p, &spec, &spec.material);
+    let cut = run_dem_until(&p, &spec, &spec.material, true);
+    assert_eq!(cut.record.incident_strain, all.record.incident_strain);
+    assert_eq!(cut.record.transmitted_strain, all.record.transmitted_strain);
+    let (dt, steps) = (all.resolution.time_step_s, all.resolution.steps as f64);
+    let g = (all.record.setup.incident_gauge_to_specimen_m)
+        .min(all.record.setup.transmission_gauge_to_specimen_m)
+        / (all.record.setup.incident.wave_speed_m_s() * dt);
+    let until = resolution(&cut, "dem_end_time_s");
+    // The horizon: the record's last step less the nearer gauge's transit.
+    assert!(
+        (until / dt - (steps - g.round())).abs() < 1.5,
+        "DEM to {until} s, record {steps} steps of {dt} s, gauge {g} steps"
+    );
+    assert!((resolution(&all, "dem_end_time_s") / dt - steps).abs() < 0.5);
+    let (n_all, n_cut) = (resolution(&all, "dem_steps"), resolution(&cut, "dem_steps"));
+    let quiet = resolution(&all, "quiet_bar_steps");
+    let sub = resolution(&all, "substeps_per_bar_step");
+    // The DEM steps the cut saves are the bar steps after the horizon.
+    assert_eq!(
+        n_all - n_cut,
+        sub * (steps - until / dt).round(),
+        "quiet {quiet}"
+    );
+    let o = cut.specimen_outcome.as_ref().unwrap();
+    assert!(o.notes.iter().any(|n| n.contains("gauge horizon")));
+    // The cracks at the horizon are at most those at the record's end.
+    let a = all.specimen_outcome.as_ref().unwrap();
+    assert!(o.tensile_cracks + o.shear_cracks <= a.tensile_cracks + a.shear_cracks);
+    assert!(o.tensile_cracks + o.shear_cracks > 0);
+}
+
+#[test]
+fn with_dispersion_the_horizon_touches_only_the_records_last_microseconds() {
+    // The dispersion filter of the paths is band-limited, so the faces held
+    // after the horizon leave a faint trace: in the record's last ~25 µs
+    // (the study's 18 quick impacts, 1 MHz samples: at most 2.6e-3 of the
+    // peak there, nothing above 1e-6 before; here, sampled every step,
+    // 1e-8 of the peak before the last 40 µs and 1.3e-4 in them).
+    let spec = specimen();
+    let mut p = params(&spec, 4e9, SpecimenModel::Dem);
+    p.striker_velocity_m_s = Some(15.0);
+    p.dispersion = true;
+    // The study's 1,100 µs: one specimen pass. A longer record runs the
+    // specimen again on a drive that carries the previous pass's faces,
+    // and with them the held faces' precursor (~1e-10 of the drive), which
+    // a cracking DEM carries on like any change of its realization.
+    p.recorder.duration_us = Some(1100.0);
+    let all = run_dem(&p, &spec, &spec.material);
+    let cut = run_dem_until(&p, &spec, &spec.material, true);
+    let dt = all.record.sample_interval_s;
+    let tail = (40e-6 / dt).round() as usize;
+    for (a, c) in [
+        (&all.record.incident_strain, &cut.record.incident_strain),
+        (
+            &all.record.transmitted_strain,
+            &cut.record.transmitted_strain,
+        ),
+    ] {
+        let peak = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let n = a.len();
+        let diff = |r: std::ops::Range<usize>| {
+            r.map(|i| (a[i] - c[i]).abs()).fold(0.0_f64, f64::max) / peak
+        };
+        let (before, last) = (diff(0..n - tail), diff(n - tail..n));
+        println!("before the last 40 µs {before:.1e}, in them {last:.1e} of the peak");
+        assert!(before < 1e-6, "{before}");
+        assert!(last < 1e-2, "{last}");
+    }
 }

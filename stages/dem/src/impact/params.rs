@@ -47,6 +47,19 @@ pub struct BarCouplingParams {
     /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
     #[serde(skip_serializing_if = "KernelChoice::is_auto")]
     pub kernel: KernelChoice,
+    /// Keep computing the specimen after the gauge horizon, to the record's
+    /// end. By default (false) it stops at the last moment a face's wave can
+    /// still reach a gauge within the record: the record is the same, and
+    /// the fragments and energy by mechanism are those at the horizon
+    /// (`docs/shpb-impact.md`, "After the pulses"). True gives them at the
+    /// record's end, for a record long enough to cover what the user wants
+    /// to see settle.
+    #[serde(skip_serializing_if = "is_false")]
+    pub past_gauge_horizon: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl Default for BarCouplingParams {
@@ -58,6 +71,7 @@ impl Default for BarCouplingParams {
             relax_ratio: DEFAULT_IMPACT_RELAX_RATIO,
             relax_steps: DEFAULT_IMPACT_RELAX_STEPS,
             kernel: KernelChoice::Auto,
+            past_gauge_horizon: false,
         }
     }
 }

@@ -178,6 +178,9 @@ fn simulate<'a, M: Validate>(
         z2: tr.line.impedance_kg_s,
         dt_s: dt,
         steps: steps as u64,
+        gauge_horizon_step: (steps - 1)
+            .saturating_sub(inc.gauge.to_specimen.min(tr.gauge.to_specimen))
+            as u64,
     };
     let mut build = || -> Result<BuiltSpecimen<'a>, ImpactError> {
         let mut n = Vec::new();

@@ -46,6 +46,7 @@ mod tests {
             z2: 3.0,
             dt_s: 1e-7,
             steps: 10,
+            gauge_horizon_step: 5,
         };
         let f = AbsorbingFaces::new(c).step(5.0, -1.5);
         // Outgoing waves N - a and N - b are zero; the characteristics hold.

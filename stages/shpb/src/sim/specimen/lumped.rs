@@ -96,6 +96,7 @@ mod tests {
             z2: 8.0e4,
             dt_s: dt,
             steps: 0,
+            gauge_horizon_step: 0,
         }
     }
 

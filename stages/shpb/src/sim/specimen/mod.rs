@@ -44,6 +44,15 @@ pub struct Coupling {
     /// Bar steps of one pass: [`Specimen::step`] is called this many times
     /// unless the run stops early (a model may show it as its progress).
     pub steps: u64,
+    /// The gauge horizon: the last bar step (from 0) whose face values can
+    /// still reach a gauge within the record, `steps − 1 − g` with `g` the
+    /// nearer gauge's distance from its face in steps. Waves travel at C0 at
+    /// most, so on the delay lines what a face does after it changes no
+    /// recorded sample; with dispersion the band-limited filter of the paths
+    /// lets the record's last ~25 µs see it faintly (`docs/shpb-impact.md`,
+    /// "After the pulses"). A model whose later state only shapes its own
+    /// outcome (fragments, energy by mechanism) may stop computing there.
+    pub gauge_horizon_step: u64,
 }
 
 /// One specimen model advanced one bar step at a time.
