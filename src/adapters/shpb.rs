@@ -140,9 +140,10 @@ pub struct Impact;
 
 impl TypedStage for Impact {
     const KIND: &'static str = "shpb.impact";
-    /// Own version 4 (a DEM specimen stops at the gauge horizon), plus the
-    /// DEM solver's (the `dem` specimen model runs it).
-    const VERSION: &'static str = concat!("4-dem", super::dem::dem_solver_version!());
+    /// Own version 3 (with dispersion the specimen runs once, on the bars'
+    /// own impact-end wave), plus the DEM solver's (the `dem` specimen model
+    /// runs it).
+    const VERSION: &'static str = concat!("3-dem", super::dem::dem_solver_version!());
     const ABOUT: &'static str = "simulate a Hopkinson-bar impact: gas gun, striker, exact elastic bars, elastic/lumped/wave specimen; gives a lab-shaped bar record plus the true face history";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec {

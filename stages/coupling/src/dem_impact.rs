@@ -70,10 +70,10 @@ pub fn dem_impact(
         BarCoupledSpecimen::new(spec, material, c.z1, c.z2, c.dt_s, &bp)
             .map(|s| {
                 let d = DemInBar::new(s, times.clone(), c).reporting(&report);
-                let d = if bp.past_gauge_horizon {
-                    d
-                } else {
+                let d = if bp.stop_at_gauge_horizon {
                     d.stopping_at_gauge_horizon()
+                } else {
+                    d
                 };
                 Box::new(d) as Box<dyn sim::Specimen>
             })

@@ -147,15 +147,15 @@ impl Specimen for DemInBar<'_> {
             *self.times.lock().unwrap_or_else(|e| e.into_inner()) = s.solver().times();
             let mut o = outcome(s.finish());
             let until_s = computed as f64 * c.dt_s;
-            o.resolution.push(("dem_end_time_s".into(), until_s));
             if held {
+                o.resolution.push(("dem_end_time_s".into(), until_s));
                 o.notes.push(format!(
                     "the DEM specimen was computed to {:.1} µs, the gauge horizon (the last moment a face's \
                      wave reaches a gauge within the {:.1} µs record): its fragments, cracks and energy by \
                      mechanism are those at that time; after it the faces hold their last forces (the truth \
                      histories show them; the gauges do not see them but for a faint trace in the record's \
-                     last ~25 µs through the dispersion filter); dem.past_gauge_horizon = true computes it \
-                     to the record's end",
+                     last ~25 µs through the dispersion filter); they need not be final, as a block may \
+                     still split while the faces load it (dem.stop_at_gauge_horizon = false: to the record's end)",
                     until_s * 1e6,
                     c.steps as f64 * c.dt_s * 1e6
                 ));

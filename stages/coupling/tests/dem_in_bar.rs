@@ -239,7 +239,8 @@ fn stopping_at_the_gauge_horizon_keeps_the_record() {
         (until / dt - (steps - g.round())).abs() < 1.5,
         "DEM to {until} s, record {steps} steps of {dt} s, gauge {g} steps"
     );
-    assert!((resolution(&all, "dem_end_time_s") / dt - steps).abs() < 0.5);
+    let whole = all.specimen_outcome.as_ref().unwrap();
+    assert!(whole.resolution.iter().all(|(k, _)| k != "dem_end_time_s"));
     let (n_all, n_cut) = (resolution(&all, "dem_steps"), resolution(&cut, "dem_steps"));
     let quiet = resolution(&all, "quiet_bar_steps");
     let sub = resolution(&all, "substeps_per_bar_step");

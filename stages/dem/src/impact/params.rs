@@ -47,15 +47,15 @@ pub struct BarCouplingParams {
     /// CPU has), `scalar`, `avx2` or `avx512`; the same bits whichever runs.
     #[serde(skip_serializing_if = "KernelChoice::is_auto")]
     pub kernel: KernelChoice,
-    /// Keep computing the specimen after the gauge horizon, to the record's
-    /// end. By default (false) it stops at the last moment a face's wave can
-    /// still reach a gauge within the record: the record is the same, and
-    /// the fragments and energy by mechanism are those at the horizon
-    /// (`docs/shpb-impact.md`, "After the pulses"). True gives them at the
-    /// record's end, for a record long enough to cover what the user wants
-    /// to see settle.
+    /// Stop computing the specimen at the gauge horizon, the last moment a
+    /// face's wave can still reach a gauge within the record: the record
+    /// (σ_d, E_a) is the same, the DEM steps about a quarter fewer, and the
+    /// fragments and energy by mechanism are those at the horizon, which
+    /// need not be final (a block may still split while the faces load it:
+    /// `docs/shpb-impact.md`, "After the pulses"). False (default): to the
+    /// record's end.
     #[serde(skip_serializing_if = "is_false")]
-    pub past_gauge_horizon: bool,
+    pub stop_at_gauge_horizon: bool,
 }
 
 fn is_false(b: &bool) -> bool {
@@ -71,7 +71,7 @@ impl Default for BarCouplingParams {
             relax_ratio: DEFAULT_IMPACT_RELAX_RATIO,
             relax_steps: DEFAULT_IMPACT_RELAX_STEPS,
             kernel: KernelChoice::Auto,
-            past_gauge_horizon: false,
+            stop_at_gauge_horizon: false,
         }
     }
 }
