@@ -69,13 +69,11 @@ pub fn dem_impact(
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen + '_>, String> {
         BarCoupledSpecimen::new(spec, material, c.z1, c.z2, c.dt_s, &bp)
             .map(|s| {
-                let d = DemInBar::new(s, times.clone(), c).reporting(&report);
-                let d = if bp.stop_at_gauge_horizon {
-                    d.stopping_at_gauge_horizon()
-                } else {
-                    d
-                };
-                Box::new(d) as Box<dyn sim::Specimen>
+                Box::new(
+                    DemInBar::new(s, times.clone(), c)
+                        .reporting(&report)
+                        .stop_at_gauge_horizon(bp.stop_at_gauge_horizon),
+                ) as Box<dyn sim::Specimen>
             })
             .map_err(|e| e.to_string())
     };

@@ -20,7 +20,7 @@ pub type StepReport<'a> = &'a dyn Fn(u64, u64, f64);
 /// kept and reported through [`Specimen::error`] (the bar loop then stops);
 /// the faces of that step are zero.
 ///
-/// With [`DemInBar::stopping_at_gauge_horizon`] the DEM is computed up to
+/// With [`DemInBar::stop_at_gauge_horizon`] the DEM is computed up to
 /// the coupling's gauge horizon only ([`Coupling::gauge_horizon_step`]):
 /// no face wave after it reaches a gauge within the record (but for the
 /// dispersion filter's faint reach into the record's last ~25 µs), and the
@@ -74,19 +74,11 @@ impl<'a> DemInBar<'a> {
         self
     }
 
-    /// Compute the DEM up to the gauge horizon only (see the type's doc).
-    pub fn stopping_at_gauge_horizon(mut self) -> Self {
-        self.stop_at_horizon = true;
+    /// When `stop`, compute the DEM up to the gauge horizon only (see the
+    /// type's doc); else every bar step of the pass.
+    pub fn stop_at_gauge_horizon(mut self, stop: bool) -> Self {
+        self.stop_at_horizon = stop;
         self
-    }
-
-    /// Bar steps the DEM was computed over.
-    fn computed_steps(&self) -> u64 {
-        if self.held.is_some() {
-            self.coupling.gauge_horizon_step + 1
-        } else {
-            self.done
-        }
     }
 }
 
@@ -140,14 +132,13 @@ impl Specimen for DemInBar<'_> {
         self.error.clone()
     }
     fn outcome(&mut self) -> Option<SpecimenOutcome> {
-        let computed = self.computed_steps();
         let c = self.coupling;
         let held = self.held.is_some();
         self.inner.take().map(|s| {
             *self.times.lock().unwrap_or_else(|e| e.into_inner()) = s.solver().times();
             let mut o = outcome(s.finish());
-            let until_s = computed as f64 * c.dt_s;
             if held {
+                let until_s = (c.gauge_horizon_step + 1) as f64 * c.dt_s;
                 o.resolution.push(("dem_end_time_s".into(), until_s));
                 o.notes.push(format!(
                     "the DEM specimen was computed to {:.1} µs, the gauge horizon (the last moment a face's \

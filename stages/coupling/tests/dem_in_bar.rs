@@ -77,13 +77,11 @@ fn run_dem_until(
     let mut make = |c: sim::Coupling| -> Result<Box<dyn sim::Specimen + '_>, String> {
         BarCoupledSpecimen::new(spec, m, c.z1, c.z2, c.dt_s, &BarCouplingParams::default())
             .map(|s| {
-                let d = DemInBar::new(s, Default::default(), c).reporting(&report);
-                let d = if horizon {
-                    d.stopping_at_gauge_horizon()
-                } else {
-                    d
-                };
-                Box::new(d) as Box<dyn sim::Specimen>
+                Box::new(
+                    DemInBar::new(s, Default::default(), c)
+                        .reporting(&report)
+                        .stop_at_gauge_horizon(horizon),
+                ) as Box<dyn sim::Specimen>
             })
             .map_err(|e| e.to_string())
     };
