@@ -7,9 +7,8 @@
 
 use std::collections::BTreeSet;
 use std::panic::AssertUnwindSafe;
+use std::sync::Mutex;
 use std::time::Instant;
-
-use rayon::prelude::*;
 
 use crate::artifact::Artifact;
 use crate::cache::{node_key, Cache, KeyInput, Lookup};
@@ -190,91 +189,198 @@ pub fn execute_only(
             });
         }
     }
-    loop {
-        let ready: Vec<usize> = (0..n)
-            .filter(|&i| results[i].is_none())
-            .filter(|&i| {
-                deps(&plan.instances[i])
-                    .iter()
-                    .all(|&j| results[j].is_some())
-            })
-            .collect();
-        if ready.is_empty() {
-            break;
+    let shared = Shared {
+        plan,
+        cache,
+        opts,
+        obs,
+        sched: Mutex::new(Sched {
+            results,
+            started: vec![false; n],
+            running: Vec::new(),
+            followers: Vec::new(),
+        }),
+    };
+    pool.scope_fifo(|s| {
+        let jobs = shared
+            .sched
+            .lock()
+            .expect("scheduler")
+            .next_jobs(&shared, true);
+        for job in jobs {
+            shared.spawn(s, job);
         }
-        let mut to_run: Vec<(usize, String)> = Vec::new();
-        for &i in &ready {
-            let inst = &plan.instances[i];
-            if let Some(bad) = deps(inst)
-                .into_iter()
-                .find(|&j| results[j].as_ref().is_some_and(|r| r.output.is_none()))
-            {
-                let cause = match &results[bad].as_ref().unwrap().status {
-                    Status::Skipped(c) => c.clone(),
-                    _ => plan.instances[bad].id.clone(),
-                };
-                let r = NodeResult {
-                    index: i,
-                    key: None,
-                    status: Status::Skipped(cause),
-                    seconds: 0.0,
-                    compute_s: None,
-                    output: None,
-                    error: None,
-                    warnings: vec![],
-                };
-                obs.node_finished(inst, &r);
-                results[i] = Some(r);
-                continue;
-            }
-            let key = key_of(plan, inst, &|j| {
-                results[j]
-                    .as_ref()
-                    .and_then(|r| r.output.as_ref().map(|a| a.hash.clone()))
-            })
-            .expect("inputs are done");
-            to_run.push((i, key));
-        }
-        // Content dedup: identical instances (same key) compute once.
-        let mut leaders: Vec<(usize, String)> = Vec::new();
-        let mut followers: Vec<(usize, usize)> = Vec::new();
-        for (i, key) in to_run {
-            match leaders.iter().position(|(_, k)| *k == key) {
-                Some(l) => followers.push((i, leaders[l].0)),
-                None => leaders.push((i, key)),
-            }
-        }
-        let done: Vec<NodeResult> = pool.install(|| {
-            leaders
-                .par_iter()
-                .map(|(i, key)| run_one(plan, *i, key, &results, cache, opts, obs))
-                .collect()
-        });
-        for r in done {
-            let i = r.index;
-            results[i] = Some(r);
-        }
-        for (i, leader) in followers {
-            let l = results[leader].clone().expect("leader ran");
-            let r = NodeResult {
-                index: i,
-                status: if l.output.is_some() {
-                    Status::Hit
-                } else {
-                    l.status.clone()
-                },
-                seconds: 0.0,
-                warnings: vec![],
-                ..l
-            };
-            obs.node_finished(&plan.instances[i], &r);
-            results[i] = Some(r);
-        }
-    }
+    });
+    let results = shared.sched.into_inner().expect("scheduler").results;
     results
         .into_iter()
         .map(|r| r.expect("every node ends"))
         .collect()
+}
+
+/// What the scheduler shares with the node jobs it spawns.
+struct Shared<'a> {
+    plan: &'a Plan,
+    cache: &'a Cache,
+    opts: &'a ExecOptions,
+    obs: &'a dyn RunObserver,
+    sched: Mutex<Sched>,
+}
+
+/// The run's progress: a node starts as soon as its inputs are done and a
+/// worker is free (no waves), so a long node holds back only what reads it.
+struct Sched {
+    /// Each instance's result once it ended.
+    results: Vec<Option<NodeResult>>,
+    /// Instances started (running, ended, or following a running one).
+    started: Vec<bool>,
+    /// Running instances with their cache keys.
+    running: Vec<(usize, String)>,
+    /// (follower, leader): identical instances (same key) compute once.
+    followers: Vec<(usize, usize)>,
+}
+
+impl<'a> Shared<'a> {
+    /// Run instance `i` (key `key`) on the pool; when it ends, record it and
+    /// spawn what became ready.
+    fn spawn<'s>(&'s self, s: &rayon::ScopeFifo<'s>, (i, key): (usize, String)) {
+        let inputs = self.sched.lock().expect("scheduler").results.clone();
+        s.spawn_fifo(move |s| {
+            let r = run_one(self.plan, i, &key, &inputs, self.cache, self.opts, self.obs);
+            let jobs = {
+                let mut st = self.sched.lock().expect("scheduler");
+                st.end(self, r);
+                st.next_jobs(self, true)
+            };
+            for job in jobs {
+                self.spawn(s, job);
+            }
+        });
+    }
+}
+
+impl Sched {
+    /// Record a leader's result and hand it to its followers.
+    fn end(&mut self, sh: &Shared<'_>, r: NodeResult) {
+        let i = r.index;
+        self.running.retain(|(k, _)| *k != i);
+        let (mine, rest): (Vec<_>, Vec<_>) = self.followers.iter().partition(|(_, l)| *l == i);
+        self.followers = rest;
+        for (f, _) in mine {
+            let fr = NodeResult {
+                index: f,
+                status: if r.output.is_some() {
+                    Status::Hit
+                } else {
+                    r.status.clone()
+                },
+                seconds: 0.0,
+                warnings: vec![],
+                ..r.clone()
+            };
+            sh.obs.node_finished(&sh.plan.instances[f], &fr);
+            self.results[f] = Some(fr);
+        }
+        self.results[i] = Some(r);
+    }
+
+    /// Start every instance whose inputs are done: skip those with a failed
+    /// input, attach to a running identical one, and hold back one that
+    /// runs after a not yet ended instance ([`crate::stage::TypedStage::RUNS_AFTER`])
+    /// unless nothing else would run (`honour_order` false).
+    fn next_jobs(&mut self, sh: &Shared<'_>, honour_order: bool) -> Vec<(usize, String)> {
+        let plan = sh.plan;
+        let mut jobs = Vec::new();
+        let mut progress = true;
+        while progress {
+            progress = false;
+            for i in 0..plan.instances.len() {
+                if self.started[i] || self.results[i].is_some() {
+                    continue;
+                }
+                let inst = &plan.instances[i];
+                let d = deps(inst);
+                if !d.iter().all(|&j| self.results[j].is_some()) {
+                    continue;
+                }
+                if let Some(bad) = d
+                    .into_iter()
+                    .find(|&j| self.results[j].as_ref().is_some_and(|r| r.output.is_none()))
+                {
+                    let cause = match &self.results[bad].as_ref().unwrap().status {
+                        Status::Skipped(c) => c.clone(),
+                        _ => plan.instances[bad].id.clone(),
+                    };
+                    let r = NodeResult {
+                        index: i,
+                        key: None,
+                        status: Status::Skipped(cause),
+                        seconds: 0.0,
+                        compute_s: None,
+                        output: None,
+                        error: None,
+                        warnings: vec![],
+                    };
+                    sh.obs.node_finished(inst, &r);
+                    self.results[i] = Some(r);
+                    self.started[i] = true;
+                    progress = true;
+                    continue;
+                }
+                if honour_order && self.waits(plan, i) {
+                    continue;
+                }
+                let key = key_of(plan, inst, &|j| {
+                    self.results[j]
+                        .as_ref()
+                        .and_then(|r| r.output.as_ref().map(|a| a.hash.clone()))
+                })
+                .expect("inputs are done");
+                self.started[i] = true;
+                if let Some((l, _)) = self.running.iter().find(|(_, k)| *k == key) {
+                    self.followers.push((i, *l));
+                    continue;
+                }
+                self.running.push((i, key.clone()));
+                jobs.push((i, key));
+            }
+        }
+        if honour_order && self.running.is_empty() {
+            return self.next_jobs(sh, false);
+        }
+        jobs
+    }
+
+    /// Whether instance `i` runs after another instance that has not ended:
+    /// one of a kind its stage names, reading the same artifact on that input.
+    fn waits(&self, plan: &Plan, i: usize) -> bool {
+        let input_hash = |k: usize, name: &str| -> Option<&str> {
+            let (_, wire) = plan.instances[k].inputs.iter().find(|(n, _)| n == name)?;
+            match wire {
+                Wire::One(j) => self.results[*j]
+                    .as_ref()?
+                    .output
+                    .as_ref()
+                    .map(|a| a.hash.as_str()),
+                Wire::Many(_) => None,
+            }
+        };
+        plan.instances[i]
+            .stage
+            .runs_after()
+            .iter()
+            .any(|(kind, name)| {
+                let Some(h) = input_hash(i, name) else {
+                    return false;
+                };
+                (0..plan.instances.len()).any(|k| {
+                    k != i
+                        && self.results[k].is_none()
+                        && plan.instances[k].stage.kind() == *kind
+                        && input_hash(k, name) == Some(h)
+                })
+            })
+    }
 }
 
 /// A set of instances with every instance they read from, transitively.

@@ -264,6 +264,8 @@ pub trait Stage: Send + Sync {
     fn output_type(&self) -> &'static str;
     /// Whether the pipeline seed enters its result.
     fn uses_seed(&self) -> bool;
+    /// Nodes to start after: `(kind, input)` pairs, see [`TypedStage::RUNS_AFTER`].
+    fn runs_after(&self) -> &'static [(&'static str, &'static str)];
     /// JSON Schema of its params.
     fn params_schema(&self) -> serde_json::Value;
     /// JSON Schema of its output artifact.
@@ -295,6 +297,13 @@ pub trait TypedStage: Send + Sync + 'static {
     const INPUTS: &'static [InputSpec];
     /// Whether the seed enters the result.
     const USES_SEED: bool = false;
+    /// `(kind, input)`: when a node of stage `kind` reading the same artifact
+    /// on `input` is ready at the same time, start this one after it. For a
+    /// stage whose inner runs are cached as plain nodes of `kind`
+    /// ([`crate::memo`]): started together, both would compute the shared
+    /// entry; started after, this one reads it. Scheduling only: keys and
+    /// results stay the same.
+    const RUNS_AFTER: &'static [(&'static str, &'static str)] = &[];
     /// Params type (serde with defaults and `deny_unknown_fields`), checked
     /// by its [`Validate`] impl (its schema's ranges and its rules).
     type Params: DeserializeOwned + Serialize + JsonSchema + Validate + Send + Sync;
@@ -359,6 +368,9 @@ impl<T: TypedStage> Stage for Adapter<T> {
     }
     fn uses_seed(&self) -> bool {
         T::USES_SEED
+    }
+    fn runs_after(&self) -> &'static [(&'static str, &'static str)] {
+        T::RUNS_AFTER
     }
     fn params_schema(&self) -> serde_json::Value {
         serde_json::to_value(schemars::schema_for!(T::Params)).unwrap_or_default()

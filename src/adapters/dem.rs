@@ -263,6 +263,9 @@ impl TypedStage for Calibrate {
         specimen_input_spec("the packed or frozen specimen to calibrate on"),
         InputSpec::one("material", &["CalibrationResult"], "an earlier calibration to start from (as `start_material`): e.g. the dry state's, whose moduli and strengths the saturated state's water weakening is fitted on").optional(),
     ];
+    // A trial on the specimen's own material is a plain `dem.ucs` node's
+    // entry (below): start after such a node on the same specimen.
+    const RUNS_AFTER: &'static [(&'static str, &'static str)] = &[(Ucs::KIND, "specimen")];
     type Params = CalibrateParams;
     type Output = CalibrationResult;
     const OUTPUT: &'static str = "CalibrationResult";

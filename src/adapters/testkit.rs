@@ -1,5 +1,6 @@
 //! Toy stage kinds for the runner's own unit tests (compiled in tests only):
-//! a constant source, a scaling node, a fan-in sum and a node that fails.
+//! a constant source, a scaling node (that fails on request), one that
+//! starts after a scaling node on the same input, and a fan-in sum.
 
 use std::sync::Arc;
 
@@ -82,6 +83,23 @@ impl TypedStage for Scale {
     }
 }
 
+/// Scales like `test.scale`, started after a `test.scale` node reading the
+/// same artifact on `x` (as `dem.calibrate` after `dem.ucs`).
+pub struct Follow;
+impl TypedStage for Follow {
+    const KIND: &'static str = "test.follow";
+    const VERSION: &'static str = "1";
+    const ABOUT: &'static str = "scale a number, after a test.scale on the same input";
+    const INPUTS: &'static [InputSpec] = &[InputSpec::one("x", &["Number"], "the number")];
+    const RUNS_AFTER: &'static [(&'static str, &'static str)] = &[("test.scale", "x")];
+    type Params = ScaleParams;
+    type Output = Number;
+    const OUTPUT: &'static str = "Number";
+    fn run(p: &ScaleParams, inputs: &Inputs, ctx: &Ctx) -> Result<Number, StageError> {
+        Scale::run(p, inputs, ctx)
+    }
+}
+
 /// `test.sum` params.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -121,6 +139,7 @@ pub fn registry() -> super::Registry {
     let stages: Vec<Arc<dyn Stage>> = vec![
         Arc::new(Adapter::<Const>::default()),
         Arc::new(Adapter::<Scale>::default()),
+        Arc::new(Adapter::<Follow>::default()),
         Arc::new(Adapter::<SumStage>::default()),
     ];
     super::Registry::from_stages(stages)

@@ -25,4 +25,6 @@ pub use model::{parse, PipelineDecl, Source};
 #[cfg(test)]
 mod fuzz_tests;
 #[cfg(test)]
+mod schedule_tests;
+#[cfg(test)]
 pub(crate) mod tests;

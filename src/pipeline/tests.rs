@@ -158,8 +158,11 @@ inputs = { xs = { from = "b", over = "k" } }
             .collect::<Vec<_>>()
     };
     // a[k=1] and a[k=2] differ by label; b[k=1] and b[k=2] have equal inputs
-    // and params, so b[k=2] is served from b[k=1] in the same run.
-    assert_eq!(ids(Status::Hit), ["b[k=2]"]);
+    // and params, so whichever is ready second is served from the other in
+    // the same run (the two a nodes end in either order).
+    let hits = ids(Status::Hit);
+    assert!(hits == ["b[k=1]"] || hits == ["b[k=2]"], "{hits:?}");
+    assert_eq!(ids(Status::Miss).len(), 4, "a[k=1], a[k=2], one b and c");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
