@@ -1,9 +1,11 @@
 //! The run's remaining time, estimated from a snapshot of its nodes: the
 //! finished ones give each stage kind a mean compute time, the running ones
-//! their own step counter and measured step rate, and the executor's
-//! schedule (waves of nodes whose inputs are done, each wave shared among
-//! the workers and finished before the next starts, [`crate::exec`]) turns
-//! the per-node estimates into a wall time.
+//! their own step counter and measured step rate, and a model of the
+//! schedule (waves by depth, [`crate::exec::waves`], each shared among the
+//! workers and finished before the next starts) turns the per-node
+//! estimates into a wall time. The executor starts a node as soon as its
+//! inputs are done, not by waves, so the model leans long where a wave
+//! would wait for its slowest node.
 //!
 //! Per node, seconds still to go:
 //! - running, with a step total and a measured rate r (steps/s): (total −

@@ -592,9 +592,10 @@ pub fn widest_wave(plan: &Plan, wanted: &BTreeSet<usize>) -> usize {
     width.values().copied().max().unwrap_or(0)
 }
 
-/// The wave of each instance in the executor: 0 for an instance reading
-/// no other, else one more than its deepest input's. A wave starts once
-/// the one before it has ended.
+/// The wave of each instance: 0 for an instance reading no other, else one
+/// more than its deepest input's. The ETA's model of the schedule (a wave
+/// starting once the one before it has ended); the executor itself starts
+/// a node as soon as its inputs are done.
 pub fn waves(plan: &Plan) -> Vec<usize> {
     let mut wave = vec![0usize; plan.instances.len()];
     // Plan order is topological: inputs come first.
@@ -622,7 +623,7 @@ pub fn thread_count(plan: &Plan, wanted: &BTreeSet<usize>, jobs: usize) -> (usiz
     (
         cap,
         Some(format!(
-            "-j {jobs} capped at {cap}: at most {wave} node(s) of this run can run at once and the machine has {cpus} CPU(s)"
+            "-j {jobs} capped at {cap}: the widest wave of this run's DAG has {wave} node(s) and the machine has {cpus} CPU(s)"
         )),
     )
 }
