@@ -5,7 +5,7 @@
 //! Results do not depend on the thread count: every artifact is computed
 //! from its inputs alone, and the result list is kept in plan order.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::panic::AssertUnwindSafe;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -189,24 +189,41 @@ pub fn execute_only(
             });
         }
     }
+    let mut dependents = vec![Vec::new(); n];
+    let mut unfinished_inputs = vec![0usize; n];
+    for (i, inst) in plan.instances.iter().enumerate() {
+        let mut d = deps(inst);
+        d.sort_unstable();
+        d.dedup();
+        unfinished_inputs[i] = d.len();
+        for j in d {
+            dependents[j].push(i);
+        }
+    }
+    let sched = Sched {
+        results,
+        unfinished_inputs,
+        dependents,
+        held: Vec::new(),
+        running: Vec::new(),
+        followers: Vec::new(),
+    };
+    let first: Vec<usize> = (0..n)
+        .filter(|&i| sched.results[i].is_none() && sched.unfinished_inputs[i] == 0)
+        .collect();
     let shared = Shared {
         plan,
         cache,
         opts,
         obs,
-        sched: Mutex::new(Sched {
-            results,
-            started: vec![false; n],
-            running: Vec::new(),
-            followers: Vec::new(),
-        }),
+        sched: Mutex::new(sched),
     };
     pool.scope_fifo(|s| {
         let jobs = shared
             .sched
             .lock()
             .expect("scheduler")
-            .next_jobs(&shared, true);
+            .start(&shared, first);
         for job in jobs {
             shared.spawn(s, job);
         }
@@ -227,13 +244,20 @@ struct Shared<'a> {
     sched: Mutex<Sched>,
 }
 
+/// A node to compute: its index, cache key and input artifacts by index.
+type Job = (usize, String, BTreeMap<usize, Artifact>);
+
 /// The run's progress: a node starts as soon as its inputs are done and a
 /// worker is free (no waves), so a long node holds back only what reads it.
 struct Sched {
     /// Each instance's result once it ended.
     results: Vec<Option<NodeResult>>,
-    /// Instances started (running, ended, or following a running one).
-    started: Vec<bool>,
+    /// Per instance, how many of its distinct inputs have not ended.
+    unfinished_inputs: Vec<usize>,
+    /// Per instance, the instances reading it.
+    dependents: Vec<Vec<usize>>,
+    /// Ready instances held back by [`Sched::waits`].
+    held: Vec<usize>,
     /// Running instances with their cache keys.
     running: Vec<(usize, String)>,
     /// (follower, leader): identical instances (same key) compute once.
@@ -241,16 +265,15 @@ struct Sched {
 }
 
 impl<'a> Shared<'a> {
-    /// Run instance `i` (key `key`) on the pool; when it ends, record it and
-    /// spawn what became ready.
-    fn spawn<'s>(&'s self, s: &rayon::ScopeFifo<'s>, (i, key): (usize, String)) {
-        let inputs = self.sched.lock().expect("scheduler").results.clone();
+    /// Run a job on the pool; when it ends, record it and spawn what became
+    /// ready.
+    fn spawn<'s>(&'s self, s: &rayon::ScopeFifo<'s>, (i, key, inputs): Job) {
         s.spawn_fifo(move |s| {
             let r = run_one(self.plan, i, &key, &inputs, self.cache, self.opts, self.obs);
             let jobs = {
                 let mut st = self.sched.lock().expect("scheduler");
-                st.end(self, r);
-                st.next_jobs(self, true)
+                let ready = st.end(self, r);
+                st.start(self, ready)
             };
             for job in jobs {
                 self.spawn(s, job);
@@ -260,12 +283,14 @@ impl<'a> Shared<'a> {
 }
 
 impl Sched {
-    /// Record a leader's result and hand it to its followers.
-    fn end(&mut self, sh: &Shared<'_>, r: NodeResult) {
+    /// Record a result, and its followers' when it led; the instances whose
+    /// last input this was, in plan order.
+    fn end(&mut self, sh: &Shared<'_>, r: NodeResult) -> Vec<usize> {
         let i = r.index;
         self.running.retain(|(k, _)| *k != i);
         let (mine, rest): (Vec<_>, Vec<_>) = self.followers.iter().partition(|(_, l)| *l == i);
         self.followers = rest;
+        let mut ended = vec![i];
         for (f, _) in mine {
             let fr = NodeResult {
                 index: f,
@@ -280,75 +305,97 @@ impl Sched {
             };
             sh.obs.node_finished(&sh.plan.instances[f], &fr);
             self.results[f] = Some(fr);
+            ended.push(f);
         }
         self.results[i] = Some(r);
-    }
-
-    /// Start every instance whose inputs are done: skip those with a failed
-    /// input, attach to a running identical one, and hold back one that
-    /// runs after a not yet ended instance ([`crate::stage::TypedStage::RUNS_AFTER`])
-    /// unless nothing else would run (`honour_order` false).
-    fn next_jobs(&mut self, sh: &Shared<'_>, honour_order: bool) -> Vec<(usize, String)> {
-        let plan = sh.plan;
-        let mut jobs = Vec::new();
-        let mut progress = true;
-        while progress {
-            progress = false;
-            for i in 0..plan.instances.len() {
-                if self.started[i] || self.results[i].is_some() {
-                    continue;
+        let mut ready = Vec::new();
+        for e in ended {
+            for &d in &self.dependents[e] {
+                self.unfinished_inputs[d] -= 1;
+                if self.unfinished_inputs[d] == 0 {
+                    ready.push(d);
                 }
-                let inst = &plan.instances[i];
-                let d = deps(inst);
-                if !d.iter().all(|&j| self.results[j].is_some()) {
-                    continue;
-                }
-                if let Some(bad) = d
-                    .into_iter()
-                    .find(|&j| self.results[j].as_ref().is_some_and(|r| r.output.is_none()))
-                {
-                    let cause = match &self.results[bad].as_ref().unwrap().status {
-                        Status::Skipped(c) => c.clone(),
-                        _ => plan.instances[bad].id.clone(),
-                    };
-                    let r = NodeResult {
-                        index: i,
-                        key: None,
-                        status: Status::Skipped(cause),
-                        seconds: 0.0,
-                        compute_s: None,
-                        output: None,
-                        error: None,
-                        warnings: vec![],
-                    };
-                    sh.obs.node_finished(inst, &r);
-                    self.results[i] = Some(r);
-                    self.started[i] = true;
-                    progress = true;
-                    continue;
-                }
-                if honour_order && self.waits(plan, i) {
-                    continue;
-                }
-                let key = key_of(plan, inst, &|j| {
-                    self.results[j]
-                        .as_ref()
-                        .and_then(|r| r.output.as_ref().map(|a| a.hash.clone()))
-                })
-                .expect("inputs are done");
-                self.started[i] = true;
-                if let Some((l, _)) = self.running.iter().find(|(_, k)| *k == key) {
-                    self.followers.push((i, *l));
-                    continue;
-                }
-                self.running.push((i, key.clone()));
-                jobs.push((i, key));
             }
         }
-        if honour_order && self.running.is_empty() {
-            return self.next_jobs(sh, false);
+        ready.sort_unstable();
+        ready
+    }
+
+    /// Start the ready instances `ready` and those held back before: skip
+    /// one with a failed input (its readers become ready in turn), attach
+    /// one to a running identical instance, hold back one that runs after a
+    /// not yet ended instance ([`crate::stage::TypedStage::RUNS_AFTER`])
+    /// unless nothing would run otherwise; the rest are the jobs to spawn.
+    fn start(&mut self, sh: &Shared<'_>, ready: Vec<usize>) -> Vec<Job> {
+        let plan = sh.plan;
+        let mut queue: Vec<usize> = std::mem::take(&mut self.held);
+        queue.extend(ready);
+        queue.sort_unstable();
+        queue.reverse();
+        let mut jobs = Vec::new();
+        while let Some(i) = queue.pop() {
+            if self.results[i].is_some() {
+                continue;
+            }
+            let inst = &plan.instances[i];
+            if let Some(bad) = deps(inst)
+                .into_iter()
+                .find(|&j| self.results[j].as_ref().is_some_and(|r| r.output.is_none()))
+            {
+                let cause = match &self.results[bad].as_ref().unwrap().status {
+                    Status::Skipped(c) => c.clone(),
+                    _ => plan.instances[bad].id.clone(),
+                };
+                let r = NodeResult {
+                    index: i,
+                    key: None,
+                    status: Status::Skipped(cause),
+                    seconds: 0.0,
+                    compute_s: None,
+                    output: None,
+                    error: None,
+                    warnings: vec![],
+                };
+                sh.obs.node_finished(inst, &r);
+                let more = self.end(sh, r);
+                queue.extend(more.into_iter().rev());
+                continue;
+            }
+            if self.waits(plan, i) {
+                self.held.push(i);
+                continue;
+            }
+            jobs.extend(self.launch(plan, i));
+        }
+        if self.running.is_empty() && !self.held.is_empty() {
+            // Nothing runs that a held instance could wait for: start them.
+            for i in std::mem::take(&mut self.held) {
+                jobs.extend(self.launch(plan, i));
+            }
         }
         jobs
+    }
+
+    /// Instance `i`, its inputs done, as a job; none when an identical
+    /// instance (same key) is running: it follows that one.
+    fn launch(&mut self, plan: &Plan, i: usize) -> Option<Job> {
+        let inst = &plan.instances[i];
+        let key = key_of(plan, inst, &|j| {
+            self.results[j]
+                .as_ref()
+                .and_then(|r| r.output.as_ref().map(|a| a.hash.clone()))
+        })
+        .expect("inputs are done");
+        if let Some((l, _)) = self.running.iter().find(|(_, k)| *k == key) {
+            self.followers.push((i, *l));
+            return None;
+        }
+        let inputs = deps(inst)
+            .into_iter()
+            .filter_map(|j| Some((j, self.results[j].as_ref()?.output.clone()?)))
+            .collect();
+        self.running.push((i, key.clone()));
+        Some((i, key, inputs))
     }
 
     /// Whether instance `i` runs after another instance that has not ended:
@@ -419,7 +466,7 @@ fn run_one(
     plan: &Plan,
     i: usize,
     key: &str,
-    results: &[Option<NodeResult>],
+    inputs: &BTreeMap<usize, Artifact>,
     cache: &Cache,
     opts: &ExecOptions,
     obs: &dyn RunObserver,
@@ -473,12 +520,7 @@ fn run_one(
     if let Some(why) = corrupt {
         warnings.push(set_aside_warning(cache, key, &inst.id, &why));
     }
-    let out = |j: usize| {
-        results[j]
-            .as_ref()
-            .and_then(|r| r.output.as_ref())
-            .expect("inputs are done")
-    };
+    let out = |j: usize| inputs.get(&j).expect("inputs are done");
     let items = inst
         .inputs
         .iter()
