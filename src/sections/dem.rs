@@ -115,10 +115,11 @@ const CALIBRATIONS: &[Column<CalibrationResult>] = &[
     col("water weakening w", |c| opt(c.water_weakening_factor, 3)),
     col("trials", |c| c.trials.len().to_string()),
     col("converged", |c| {
-        match (c.has_target, c.converged) {
-            (false, _) => "no lab target",
-            (true, true) => "yes",
-            (true, false) => "no",
+        match (c.has_target, c.converged, c.estimated) {
+            (false, _, _) => "no lab target",
+            (true, true, _) => "yes",
+            (true, false, true) => "estimated: one step, not run",
+            (true, false, false) => "no",
         }
         .into()
     }),

@@ -159,14 +159,19 @@ pub fn section(id: &str, s: &StudySummary, targets: &StudyTargets) -> Section {
                         _ => DASH.into(),
                     },
                     match f {
+                        Some(f) if f.has_target && f.estimated => {
+                            "not run (one secant step)".into()
+                        }
                         Some(f) if f.has_target => format!("{:.1}", f.peak_pa * 1e-6),
                         Some(_) => "no lab target".into(),
                         None => DASH.into(),
                     },
                     match f {
                         Some(f) if f.has_target => format!(
-                            "strengths ×{:.3}, moduli ×{:.3}",
-                            f.strength_scale, f.modulus_scale
+                            "strengths ×{:.3}, moduli ×{:.3}{}",
+                            f.strength_scale,
+                            f.modulus_scale,
+                            if f.estimated { " (estimated)" } else { "" }
                         ),
                         _ => DASH.into(),
                     },

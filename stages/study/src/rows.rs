@@ -114,7 +114,7 @@ pub struct PerStateRow {
     pub case: Case,
     /// Whether the lab tested this state (the brief has no −10 °C target).
     pub has_target: bool,
-    /// Peak the fit reached, Pa.
+    /// Peak the fit reached, Pa (when `estimated`: its last trial's).
     pub peak_pa: f64,
     /// Strength scale on the physical model's bond set, 1 (1 = physics alone
     /// reaches the lab value).
@@ -123,6 +123,10 @@ pub struct PerStateRow {
     pub modulus_scale: f64,
     /// Whether the fit converged.
     pub converged: bool,
+    /// Whether the scales are one secant step from the last trial, not run
+    /// (`dem.calibrate`'s `verify = false`); `peak_pa` is then that trial's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub estimated: bool,
     /// Its trials.
     pub trials: u64,
 }

@@ -262,6 +262,7 @@ fn per_state_rows(
                 strength_scale: c.strength_scale,
                 modulus_scale: c.modulus_scale,
                 converged: c.converged,
+                estimated: c.estimated,
                 trials: c.trials.len() as u64,
             })
         })

@@ -117,6 +117,17 @@ pub struct CalibrateParams {
     /// When `targets` has no row for `state`.
     #[serde(default, skip_serializing_if = "is_default")]
     pub missing_target: MissingTarget,
+    /// Whether every step is run. `false`: when `max_trials` trials miss the
+    /// tolerance, the next secant step's scales are reported as an estimate
+    /// (`CalibrationResult::estimated`) instead of being run. With
+    /// `max_trials = 1` a fit then costs one UCS run; for a diagnostic fit
+    /// whose material nothing downstream uses (the study's per-state fits).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub verify: bool,
+}
+
+fn is_true(x: &bool) -> bool {
+    *x
 }
 
 fn is_default<T: Default + PartialEq>(x: &T) -> bool {
@@ -149,6 +160,7 @@ impl Default for CalibrateParams {
             state: None,
             vary: Vary::default(),
             missing_target: MissingTarget::default(),
+            verify: true,
         }
     }
 }
@@ -253,7 +265,8 @@ impl Trial {
 /// The calibration outcome.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct CalibrationResult {
-    /// Calibrated material (the best trial's).
+    /// Calibrated material (the best trial's; the estimate's when
+    /// `estimated`).
     pub material: MaterialParams,
     /// What was varied.
     #[serde(default)]
@@ -269,16 +282,21 @@ pub struct CalibrationResult {
     pub modulus_scale: f64,
     /// Its strength scale.
     pub strength_scale: f64,
-    /// Its peak strength, Pa.
+    /// Its peak strength, Pa (when `estimated`: the last trial's, which the
+    /// estimated step corrects).
     pub peak_stress_pa: f64,
-    /// Its modulus, Pa.
+    /// Its modulus, Pa (when `estimated`: the last trial's).
     pub youngs_modulus_pa: Option<f64>,
-    /// Relative peak error.
+    /// Relative peak error (of the trial `peak_stress_pa` is from).
     pub peak_error: f64,
     /// Relative modulus error (None when the modulus is undefined).
     pub modulus_error: Option<f64>,
-    /// Whether both are within the tolerance.
+    /// Whether both are within the tolerance in a trial that was run.
     pub converged: bool,
+    /// True when the scales and the material are the next secant step
+    /// after the last trial, not run (`verify = false`).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub estimated: bool,
     /// All trials in order.
     pub trials: Vec<Trial>,
     /// Notes.
@@ -326,6 +344,10 @@ pub fn scaled_material(base: &MaterialParams, se: f64, ss: f64) -> MaterialParam
 
 fn yes() -> bool {
     true
+}
+
+fn is_false(x: &bool) -> bool {
+    !*x
 }
 
 /// The base material with water weakening factor `w`.
@@ -383,6 +405,7 @@ pub fn calibrate_next(
             peak_error: 0.0,
             modulus_error: None,
             converged: false,
+            estimated: false,
             trials: Vec::new(),
             notes: vec![format!(
                 "no lab target for state {state:?} (targets has {:?}): nothing fitted, the starting material returned",
@@ -419,7 +442,11 @@ pub fn calibrate_next(
     let last = history.last().expect("non-empty");
     let converged = score(best) <= params.tolerance;
     let stuck = !weakening && last.youngs_modulus_pa.is_none();
-    if converged || history.len() as u64 >= params.max_trials || stuck {
+    let out_of_trials = history.len() as u64 >= params.max_trials;
+    if !converged && !stuck && out_of_trials && !params.verify {
+        return Ok(Next::Done(estimate(params, base, history)));
+    }
+    if converged || out_of_trials || stuck {
         let (ep, ee) = errors(params, best);
         let mut notes = vec![if weakening {
             format!(
@@ -457,21 +484,34 @@ pub fn calibrate_next(
             peak_error: ep,
             modulus_error: ee,
             converged,
+            estimated: false,
             trials: history.to_vec(),
             notes,
         }));
     }
+    let (modulus_scale, strength_scale, material) = next_step(params, base, history);
+    Ok(Next::Run {
+        modulus_scale,
+        strength_scale,
+        material,
+    })
+}
+
+/// The next secant step from the trials so far: (s_E, s_σ or w, material).
+/// `params` are resolved; `history` is not empty and, unless only w varies,
+/// its last trial has a modulus.
+fn next_step(
+    params: &CalibrateParams,
+    base: &MaterialParams,
+    history: &[Trial],
+) -> (f64, f64, MaterialParams) {
     let xs: Vec<(f64, f64)> = history
         .iter()
         .map(|t| (t.strength_scale, t.peak_stress_pa.max(1.0)))
         .collect();
-    if weakening {
+    if params.vary == Vary::WaterWeakening {
         let w = secant(&xs, params.target_peak_mpa * 1e6).clamp(0.01, 1.0);
-        return Ok(Next::Run {
-            modulus_scale: 1.0,
-            strength_scale: w,
-            material: weakened_material(base, w),
-        });
+        return (1.0, w, weakened_material(base, w));
     }
     let xe: Vec<(f64, f64)> = history
         .iter()
@@ -479,11 +519,42 @@ pub fn calibrate_next(
         .collect();
     let se = secant(&xe, params.target_modulus_gpa * 1e9);
     let ss = secant(&xs, params.target_peak_mpa * 1e6);
-    Ok(Next::Run {
+    (se, ss, scaled_material(base, se, ss))
+}
+
+/// The result of a fit out of trials with `verify = false`: the next secant
+/// step's scales and material, not run; the peak, modulus and errors are the
+/// last trial's, the one the step corrects.
+fn estimate(
+    params: &CalibrateParams,
+    base: &MaterialParams,
+    history: &[Trial],
+) -> CalibrationResult {
+    let weakening = params.vary == Vary::WaterWeakening;
+    let last = history.last().expect("non-empty");
+    let (ep, ee) = errors(params, last);
+    let (se, ss, material) = next_step(params, base, history);
+    CalibrationResult {
+        material,
+        vary: params.vary,
+        water_weakening_factor: weakening.then_some(ss),
+        has_target: true,
         modulus_scale: se,
-        strength_scale: ss,
-        material: scaled_material(base, se, ss),
-    })
+        strength_scale: if weakening { 1.0 } else { ss },
+        peak_stress_pa: last.peak_stress_pa,
+        youngs_modulus_pa: last.youngs_modulus_pa,
+        peak_error: ep,
+        modulus_error: ee,
+        converged: false,
+        estimated: true,
+        trials: history.to_vec(),
+        notes: vec![format!(
+            "estimated, not run (verify = false): one secant step in log space after {} trial(s) (peak {:+.1} %, E {} against the targets); the scales are the step's, the peak and E the last trial's",
+            history.len(),
+            100.0 * ep,
+            ee.map(|e| format!("{:+.1} %", 100.0 * e)).unwrap_or_else(|| "undefined".into()),
+        )],
+    }
 }
 
 /// The calibration loop from `base`: [`calibrate_next`] picks each trial,
@@ -606,5 +677,112 @@ mod state_target_tests {
     fn plain_params_serialise_as_before() {
         let v = serde_json::to_value(CalibrateParams::default()).unwrap();
         assert!(v.get("targets").is_none() && v.get("state").is_none());
+        // `verify = true` is the default and stays out of the cache key.
+        assert!(v.get("verify").is_none());
+        let unverified = CalibrateParams {
+            verify: false,
+            ..CalibrateParams::default()
+        };
+        let v = serde_json::to_value(unverified).unwrap();
+        assert_eq!(v.get("verify"), Some(&serde_json::Value::Bool(false)));
+    }
+}
+
+#[cfg(test)]
+mod estimate_tests {
+    use super::*;
+
+    fn trial(se: f64, ss: f64, peak_mpa: f64, e_gpa: f64) -> Trial {
+        Trial {
+            modulus_scale: se,
+            strength_scale: ss,
+            peak_stress_pa: peak_mpa * 1e6,
+            youngs_modulus_pa: Some(e_gpa * 1e9),
+            main_crack_angle_deg: None,
+        }
+    }
+
+    fn one_trial_fit(verify: bool) -> CalibrateParams {
+        CalibrateParams {
+            target_peak_mpa: 40.0,
+            target_modulus_gpa: 4.0,
+            tolerance: 0.025,
+            max_trials: 1,
+            verify,
+            ..CalibrateParams::default()
+        }
+    }
+
+    #[test]
+    fn an_unverified_fit_reports_the_step_a_verified_fit_would_run() {
+        let base = MaterialParams::default();
+        let history = [trial(1.0, 1.0, 36.0, 4.4)];
+        // Verified, with a second trial allowed: the step it runs.
+        let verified = CalibrateParams {
+            max_trials: 2,
+            ..one_trial_fit(true)
+        };
+        let Next::Run {
+            modulus_scale,
+            strength_scale,
+            material,
+        } = calibrate_next(&verified, &base, &history).unwrap()
+        else {
+            panic!("a verified fit at 10 % error runs a second trial");
+        };
+        // One trial: the secant has slope 1, so the step is target / measured.
+        assert!((strength_scale - 40.0 / 36.0).abs() < 1e-12);
+        assert!((modulus_scale - 4.0 / 4.4).abs() < 1e-12);
+        let Next::Done(r) = calibrate_next(&one_trial_fit(false), &base, &history).unwrap() else {
+            panic!("an unverified fit out of trials is done");
+        };
+        assert!(r.estimated && !r.converged && r.has_target);
+        assert_eq!(
+            (r.modulus_scale, r.strength_scale),
+            (modulus_scale, strength_scale)
+        );
+        assert_eq!(r.material, material);
+        // Peak, modulus and errors are the trial's that was run.
+        assert_eq!(r.peak_stress_pa, 36e6);
+        assert!((r.peak_error + 0.1).abs() < 1e-12);
+        assert!((r.modulus_error.unwrap() - 0.1).abs() < 1e-12);
+        assert_eq!(r.trials.len(), 1);
+        // Verified and out of trials: the best trial, not converged.
+        let Next::Done(v) = calibrate_next(&one_trial_fit(true), &base, &history).unwrap() else {
+            panic!("out of trials");
+        };
+        assert!(!v.estimated && !v.converged && v.strength_scale == 1.0);
+    }
+
+    #[test]
+    fn a_first_trial_within_tolerance_is_no_estimate() {
+        let base = MaterialParams::default();
+        let history = [trial(1.0, 1.0, 40.5, 3.95)];
+        let Next::Done(r) = calibrate_next(&one_trial_fit(false), &base, &history).unwrap() else {
+            panic!("converged");
+        };
+        assert!(r.converged && !r.estimated);
+        assert_eq!((r.modulus_scale, r.strength_scale), (1.0, 1.0));
+        let v = serde_json::to_value(&r).unwrap();
+        assert!(v.get("estimated").is_none(), "a run fit keeps its old form");
+    }
+
+    #[test]
+    fn an_unverified_water_fit_estimates_the_weakening_factor() {
+        let base = MaterialParams::default();
+        let p = CalibrateParams {
+            vary: Vary::WaterWeakening,
+            ..one_trial_fit(false)
+        };
+        let w0 = base.water_weakening.factor;
+        let history = [trial(1.0, w0, 44.0, 4.1)];
+        let Next::Done(r) = calibrate_next(&p, &base, &history).unwrap() else {
+            panic!("done");
+        };
+        let w = (w0 * 40.0 / 44.0).clamp(0.01, 1.0);
+        assert!(r.estimated);
+        assert!((r.water_weakening_factor.unwrap() - w).abs() < 1e-12);
+        assert!((r.material.water_weakening.factor - w).abs() < 1e-12);
+        assert_eq!((r.modulus_scale, r.strength_scale), (1.0, 1.0));
     }
 }
