@@ -99,15 +99,42 @@ fn a_calibration_trial_of_the_specimens_own_material_is_the_plain_ucs_entry() {
         &["run", f, "--json", "--cache", c, "--out", out, "-j", "1"],
         0,
     );
-    assert_eq!(misses(&run).len(), 3);
-    // pack, ucs, cal: the calibration's one trial is ucs's entry, not a
-    // fourth (the UCS test ran once).
-    assert_eq!(entries(&cache), 3);
+    assert_eq!(misses(&run).len(), 4);
+    // pack, ucs, cal, cal_estimate: each calibration's one trial is ucs's
+    // entry, not another (the UCS test ran once).
+    assert_eq!(entries(&cache), 4);
     let log = run["log"].as_str().unwrap();
     let ucs = run_json(&dir, &["inspect", log, "--node", "ucs", "--json"], 0);
     let cal = run_json(&dir, &["inspect", log, "--node", "cal", "--json"], 0);
     let trials = cal["trials"].as_array().unwrap();
     assert_eq!(trials.len(), 1);
     assert_eq!(trials[0]["peak_stress_pa"], ucs["peak_stress_pa"]);
+    // Unverified: the secant step from that trial (slope 1 after one trial:
+    // scale = target / measured), reported as an estimate, not run.
+    let est = run_json(
+        &dir,
+        &["inspect", log, "--node", "cal_estimate", "--json"],
+        0,
+    );
+    assert_eq!(est["trials"].as_array().unwrap().len(), 1);
+    assert_eq!(est["estimated"], true);
+    assert_eq!(est["converged"], false);
+    let peak = ucs["peak_stress_pa"].as_f64().unwrap();
+    let e = ucs["youngs_modulus_window_pa"].as_f64().unwrap();
+    let ss = est["strength_scale"].as_f64().unwrap();
+    let se = est["modulus_scale"].as_f64().unwrap();
+    assert!(
+        (ss * peak / 80e6 - 1.0).abs() < 1e-12,
+        "s_σ {ss}, peak {peak}"
+    );
+    assert!((se * e / 8e9 - 1.0).abs() < 1e-12, "s_E {se}, E {e}");
+    assert_eq!(est["peak_stress_pa"], ucs["peak_stress_pa"]);
+    assert!(
+        cal.get("estimated").is_none(),
+        "a verified fit keeps its form"
+    );
+    let report =
+        std::fs::read_to_string(std::path::Path::new(log).with_file_name("report.md")).unwrap();
+    assert!(report.contains("estimated: one step, not run"), "{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }
