@@ -62,7 +62,7 @@ fn params_of(id: &str, ctx: &dyn ReportCtx) -> SummaryParams {
 
 impl TypedStage for Summary {
     const KIND: &'static str = "study.summary";
-    const VERSION: &'static str = "3";
+    const VERSION: &'static str = "4";
     const ABOUT: &'static str = "the whole study on one page: a table per scale (pore, specimen, bar, energy), fits per state, charge factors, and each figure of the brief beside ours";
     const INPUTS: &'static [InputSpec] = &[
         InputSpec::many(

@@ -50,6 +50,10 @@ pub struct SpecimenRow {
     pub shear_cracks: u64,
     /// Main crack angle to the axis, °.
     pub main_crack_angle_deg: Option<f64>,
+    /// Quality of that plane, 1 (`UcsResult::crack_planarity`; below
+    /// `CLEAR_PLANE_QUALITY` no single plane stands out).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crack_planarity: Option<f64>,
 }
 
 /// Bar and energy scale, one test.

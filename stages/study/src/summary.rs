@@ -140,6 +140,7 @@ fn specimen_rows(
                 tensile_cracks: u.tensile_cracks,
                 shear_cracks: u.shear_cracks,
                 main_crack_angle_deg: u.main_crack_angle_deg,
+                crack_planarity: u.crack_planarity,
             })
         })
         .collect()

@@ -50,6 +50,7 @@ mod tests {
             tensile_cracks: 0,
             shear_cracks: 0,
             main_crack_angle_deg: Some(50.0),
+            crack_planarity: Some(0.25),
         }
     }
 
@@ -121,6 +122,8 @@ mod tests {
             (crack.brief.as_str(), crack.difference.as_str()),
             ("≈ 45°", "+5°")
         );
+        // 50° with a clear plane: steeper than any φ > 0 gives.
+        assert!(crack.why.starts_with("steeper than 45°"), "{}", crack.why);
         let rate = find(&rows, "strain rate at 0.3 MPa");
         assert_eq!(
             (rate.brief.as_str(), rate.difference.as_str()),

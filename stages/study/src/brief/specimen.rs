@@ -5,6 +5,7 @@ use super::row::{rel, row, span, Ours};
 use crate::case::state_name;
 use crate::rows::{BriefRow, SpecimenRow};
 use crate::targets::StudyTargets;
+use frostrock_dem::procedures::ucs::CLEAR_PLANE_QUALITY;
 
 /// A change smaller than this (relative) is within the static tests' scatter.
 const SCATTER: f64 = 0.05;
@@ -92,8 +93,29 @@ fn properties(s: &SpecimenRow, t: &StudyTargets, out: &mut Vec<BriefRow>) {
             format!("≈ {angle}°"),
             format!("{a:.0}°"),
             format!("{:+.0}°", a - angle),
-            "a coarse packing makes a coarse crack cloud (docs/dem.md)",
+            &crack_why(a, s.crack_planarity),
         ));
+    }
+}
+
+/// Why the main crack angle `a` (°) parts from the brief's: a weakly
+/// defined plane (quality below `CLEAR_PLANE_QUALITY`), the low friction
+/// angle of a bonded sphere packing (Mohr-Coulomb: 45° − φ/2 to the axis),
+/// or a plane steeper than 45°, which no φ > 0 gives (docs/dem.md, "Main
+/// crack plane").
+fn crack_why(a: f64, planarity: Option<f64>) -> String {
+    const DOC: &str = "(docs/dem.md, \"Main crack plane\")";
+    match planarity {
+        Some(q) if q < CLEAR_PLANE_QUALITY => format!(
+            "weakly defined: the cracks spread through the specimen and no single plane stands out {DOC}"
+        ),
+        _ if a <= 45.0 => format!(
+            "Mohr-Coulomb's 45° − φ/2 to the axis gives φ ≈ {:.0}°: a bonded sphere packing has a low friction angle, so its shear band lies below 45° {DOC}",
+            90.0 - 2.0 * a
+        ),
+        _ => format!(
+            "steeper than 45°, which Mohr-Coulomb gives with no φ > 0: one specimen's crack path {DOC}"
+        ),
     }
 }
 
@@ -113,5 +135,20 @@ fn scatter_note(specimen: &[SpecimenRow], t: &StudyTargets, notes: &mut Vec<Stri
     if hi / lo - 1.0 < SCATTER {
         let lab = gain_text(t, w).unwrap_or_else(|| "no lab value".into());
         notes.push(format!("{w}: the static strength changes by only {:.1} % across temperature (the study: {lab}); charge factors between temperatures then follow the bar's scatter, not a frozen-rock trend", 100.0 * (hi / lo - 1.0)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::crack_why;
+
+    #[test]
+    fn the_crack_angle_s_why_follows_the_plane() {
+        // 33° with a clear plane: φ = 90 − 2·33 = 24°.
+        assert!(crack_why(33.0, Some(0.3)).contains("φ ≈ 24°"));
+        assert!(crack_why(33.0, None).contains("φ ≈ 24°"));
+        assert!(crack_why(33.0, Some(0.05)).starts_with("weakly defined"));
+        assert!(crack_why(87.0, Some(0.05)).starts_with("weakly defined"));
+        assert!(crack_why(49.0, Some(0.2)).starts_with("steeper than 45°"));
     }
 }
