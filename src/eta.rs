@@ -1,11 +1,7 @@
 //! The run's remaining time, estimated from a snapshot of its nodes: the
 //! finished ones give each stage kind a mean compute time, the running ones
 //! their own step counter and measured step rate, and a model of the
-//! schedule (waves by depth, [`crate::exec::waves`], each shared among the
-//! workers and finished before the next starts) turns the per-node
-//! estimates into a wall time. The executor starts a node as soon as its
-//! inputs are done, not by waves, so the model leans long where a wave
-//! would wait for its slowest node.
+//! executor's schedule turns the per-node estimates into a wall time.
 //!
 //! Per node, seconds still to go:
 //! - running, with a step total and a measured rate r (steps/s): (total −
@@ -16,14 +12,19 @@
 //!   running node has already spent; unknown when no node of the kind has
 //!   been computed yet.
 //!
-//! Within a wave the nodes go, in order, to whichever worker is free first
-//! (a running node holds its worker); the run's estimate is the sum of the
-//! waves' spans. While some remaining nodes have no basis, the estimate
-//! leaves them out and is shown as a bound ("ETA ≥ 40s"); with no basis at
-//! all it is "ETA ?". A DEM stage's step total is an upper bound (a test stops
-//! at failure), so the estimate leans long.
+//! The schedule is the executor's (`crate::exec`): a running node holds a
+//! worker until it ends; a queued node is ready once its inputs have ended
+//! and goes, in the order nodes become ready (plan order among equals), to
+//! the worker free first. The run ends when the last node does. The model
+//! leaves out a stage's `RUNS_AFTER` hold, which starts a node later than
+//! its inputs allow only while a node it runs after is still computing.
+//! While some remaining nodes have no basis, the estimate counts them as
+//! taking no time and is shown as a bound ("ETA ≥ 40s"); with no basis at
+//! all it is "ETA ?". A DEM stage's step total is an upper bound (a test
+//! stops at failure), so the estimate leans long.
 
-use std::collections::BTreeMap;
+use std::cmp::{Ordering, Reverse};
+use std::collections::{BTreeMap, BinaryHeap, HashMap};
 
 /// A finished node.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,8 +54,8 @@ pub struct Steps {
 pub struct Running<'k> {
     /// Its stage kind.
     pub kind: &'k str,
-    /// Its wave (0 for nodes reading no other node).
-    pub wave: usize,
+    /// Its index in the plan.
+    pub id: usize,
     /// Seconds since it started.
     pub elapsed_s: f64,
     /// Its step counter, if it reports one.
@@ -66,8 +67,11 @@ pub struct Running<'k> {
 pub struct Queued<'k> {
     /// Its stage kind.
     pub kind: &'k str,
-    /// Its wave.
-    pub wave: usize,
+    /// Its index in the plan.
+    pub id: usize,
+    /// The plan indices of the nodes it reads (those neither running nor
+    /// queued have ended, or are not part of the run).
+    pub inputs: Vec<usize>,
 }
 
 /// What is known of a run at one moment.
@@ -77,7 +81,7 @@ pub struct Snapshot<'k> {
     pub finished: Vec<Finished<'k>>,
     /// Running nodes.
     pub running: Vec<Running<'k>>,
-    /// Queued nodes, in plan order.
+    /// Queued nodes, in plan order (inputs first).
     pub queued: Vec<Queued<'k>>,
     /// Worker threads of the run (at least one is assumed).
     pub workers: usize,
@@ -120,34 +124,107 @@ fn running_left(r: &Running, means: &BTreeMap<&str, f64>) -> Option<f64> {
 pub struct Estimate {
     /// Seconds until the nodes with an estimate have ended.
     pub seconds: f64,
-    /// Remaining nodes without one (left out of `seconds`).
+    /// Remaining nodes without one (counted as taking no time).
     pub without_basis: usize,
 }
 
-/// The run's remaining wall time, leaving out the nodes without a basis.
+/// A queued node ready at `at` seconds from now; the heap pops the earliest,
+/// then the first in plan order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ready {
+    at: f64,
+    pos: usize,
+}
+
+impl Eq for Ready {}
+
+impl Ord for Ready {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.at.total_cmp(&other.at).then(self.pos.cmp(&other.pos))
+    }
+}
+
+impl PartialOrd for Ready {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The run's remaining wall time, counting the nodes without a basis as
+/// taking no time (see the module doc for the schedule).
 pub fn estimate(s: &Snapshot) -> Estimate {
     let means = kind_means(&s.finished);
-    let workers = s.workers.max(1);
     let mut without_basis = 0;
     let mut known = |left: Option<f64>| {
         without_basis += left.is_none() as usize;
-        left
+        left.unwrap_or(0.0)
     };
-    // Per wave: the loads of its running nodes, then its queued nodes.
-    let mut waves: BTreeMap<usize, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    // When each remaining node ends; a running node holds a worker till then.
+    let mut ends: HashMap<usize, f64> = HashMap::new();
+    let mut free: Vec<f64> = Vec::new();
     for r in &s.running {
-        let w = waves.entry(r.wave).or_default();
-        w.0.extend(known(running_left(r, &means)));
+        let left = known(running_left(r, &means));
+        ends.insert(r.id, left);
+        free.push(left);
     }
-    for q in &s.queued {
-        let w = waves.entry(q.wave).or_default();
-        w.1.extend(known(means.get(q.kind).copied()));
+    if free.len() < s.workers.max(1) {
+        free.resize(s.workers.max(1), 0.0);
+    }
+    let cost: Vec<f64> = s
+        .queued
+        .iter()
+        .map(|q| known(means.get(q.kind).copied()))
+        .collect();
+    let pos: HashMap<usize, usize> = s
+        .queued
+        .iter()
+        .enumerate()
+        .map(|(k, q)| (q.id, k))
+        .collect();
+    // Per queued node: its queued inputs not yet placed, the time its placed
+    // inputs end, and the queued nodes that read it.
+    let mut waiting = vec![0usize; s.queued.len()];
+    let mut ready_at = vec![0.0f64; s.queued.len()];
+    let mut readers: Vec<Vec<usize>> = vec![Vec::new(); s.queued.len()];
+    let mut heap = BinaryHeap::new();
+    for (k, q) in s.queued.iter().enumerate() {
+        for j in &q.inputs {
+            if let Some(&p) = pos.get(j) {
+                waiting[k] += 1;
+                readers[p].push(k);
+            } else if let Some(&e) = ends.get(j) {
+                ready_at[k] = ready_at[k].max(e);
+            }
+        }
+        if waiting[k] == 0 {
+            heap.push(Reverse(Ready {
+                at: ready_at[k],
+                pos: k,
+            }));
+        }
+    }
+    let mut last = free.iter().copied().fold(0.0, f64::max);
+    while let Some(Reverse(Ready { at, pos: k })) = heap.pop() {
+        let worker = free
+            .iter_mut()
+            .min_by(|a, b| a.total_cmp(b))
+            .expect("at least one worker");
+        let end = worker.max(at) + cost[k];
+        *worker = end;
+        last = last.max(end);
+        for &r in &readers[k] {
+            ready_at[r] = ready_at[r].max(end);
+            waiting[r] -= 1;
+            if waiting[r] == 0 {
+                heap.push(Reverse(Ready {
+                    at: ready_at[r],
+                    pos: r,
+                }));
+            }
+        }
     }
     Estimate {
-        seconds: waves
-            .into_values()
-            .map(|(running, queued)| wave_span(running, &queued, workers))
-            .sum(),
+        seconds: last,
         without_basis,
     }
 }
@@ -157,23 +234,6 @@ pub fn estimate(s: &Snapshot) -> Estimate {
 pub fn remaining_s(s: &Snapshot) -> Option<f64> {
     let e = estimate(s);
     (e.without_basis == 0).then_some(e.seconds)
-}
-
-/// Seconds until the last node of a wave ends: `workers` workers, the busy
-/// ones ending after `busy` seconds, take the `queued` nodes in order, each
-/// to the worker free first.
-fn wave_span(mut busy: Vec<f64>, queued: &[f64], workers: usize) -> f64 {
-    if busy.len() < workers {
-        busy.resize(workers, 0.0);
-    }
-    for q in queued {
-        let first = busy
-            .iter_mut()
-            .min_by(|a, b| a.total_cmp(b))
-            .expect("at least one worker");
-        *first += q;
-    }
-    busy.into_iter().fold(0.0, f64::max)
 }
 
 /// `ETA 3m05s`; `ETA ≥ 3m05s` while some nodes have no basis; `ETA ?`
@@ -215,14 +275,20 @@ mod tests {
         Finished { kind, computed_s }
     }
 
-    fn queued(kind: &str, wave: usize) -> Queued<'_> {
-        Queued { kind, wave }
+    /// Queued node `id` reading `inputs`.
+    fn queued<'k>(kind: &'k str, id: usize, inputs: &[usize]) -> Queued<'k> {
+        Queued {
+            kind,
+            id,
+            inputs: inputs.to_vec(),
+        }
     }
 
+    /// Running node 0 with a step counter.
     fn counting(kind: &str, done: u64, total: Option<u64>, rate: Option<f64>) -> Running<'_> {
         Running {
             kind,
-            wave: 0,
+            id: 0,
             elapsed_s: 1.0,
             steps: Some(Steps {
                 done,
@@ -237,7 +303,7 @@ mod tests {
     fn two_queued_nodes_of_a_known_kind_on_one_worker_take_twice_the_mean() {
         let s = Snapshot {
             finished: vec![done("dem.ucs", Some(8.0)), done("dem.ucs", Some(12.0))],
-            queued: vec![queued("dem.ucs", 1), queued("dem.ucs", 1)],
+            queued: vec![queued("dem.ucs", 1, &[]), queued("dem.ucs", 2, &[])],
             workers: 1,
             ..Default::default()
         };
@@ -254,7 +320,7 @@ mod tests {
                 done("dem.ucs", None),
                 done("dem.ucs", None),
             ],
-            queued: vec![queued("dem.ucs", 1)],
+            queued: vec![queued("dem.ucs", 1, &[])],
             workers: 1,
             ..Default::default()
         };
@@ -294,7 +360,7 @@ mod tests {
         // A kind never computed.
         let s = Snapshot {
             finished: vec![done("dem.pack", Some(3.0)), done("dem.ucs", None)],
-            queued: vec![queued("dem.ucs", 1)],
+            queued: vec![queued("dem.ucs", 1, &[])],
             workers: 1,
             ..Default::default()
         };
@@ -322,7 +388,10 @@ mod tests {
         // go), then a processing and an energy node never timed.
         let s = Snapshot {
             running: vec![counting("shpb.impact", 3000, Some(10000), Some(700.0))],
-            queued: vec![queued("shpb.process", 1), queued("energy.balance", 2)],
+            queued: vec![
+                queued("shpb.process", 1, &[0]),
+                queued("energy.balance", 2, &[1]),
+            ],
             workers: 2,
             ..Default::default()
         };
@@ -342,7 +411,7 @@ mod tests {
             finished: vec![done("pore.invert", Some(30.0))],
             running: vec![Running {
                 kind: "pore.invert",
-                wave: 0,
+                id: 0,
                 elapsed_s: 12.0,
                 steps: None,
             }],
@@ -353,10 +422,13 @@ mod tests {
     }
 
     #[test]
-    fn waves_add_and_a_wave_fills_the_worker_free_first() {
-        // Wave 0: a running node with 5 s left and a queued 4 s one on two
-        // workers: the queued one starts at once, the wave ends at 5 s.
-        // Wave 1: three 3 s nodes on two workers: 6 s. Wave 2: one 2 s node.
+    fn a_node_starts_when_its_inputs_end_on_the_worker_free_first() {
+        // Running node 0 (a) has 5 s left. Queued: 1 (a, 4 s) reading
+        // nothing starts at once on the free worker and ends at 4 s; 2, 3, 4
+        // (b, 3 s) read 0; 5 (c, 2 s) reads 2, 3 and 4. Two workers: 2 and 3
+        // start at 5 s on the two workers (free at 4 and 5 s), the first to
+        // become ready going to the worker free first; 4 starts at 8 s, 5 at
+        // 11 s and ends at 13 s.
         let s = Snapshot {
             finished: vec![
                 done("a", Some(4.0)),
@@ -365,18 +437,44 @@ mod tests {
             ],
             running: vec![counting("a", 50, Some(100), Some(10.0))],
             queued: vec![
-                queued("a", 0),
-                queued("b", 1),
-                queued("b", 1),
-                queued("b", 1),
-                queued("c", 2),
+                queued("a", 1, &[]),
+                queued("b", 2, &[0]),
+                queued("b", 3, &[0]),
+                queued("b", 4, &[0]),
+                queued("c", 5, &[2, 3, 4]),
             ],
             workers: 2,
         };
-        assert_eq!(remaining_s(&s), Some(5.0 + 6.0 + 2.0));
-        // On one worker everything is in series.
+        assert_eq!(remaining_s(&s), Some(13.0));
+        // On one worker everything is in series: 5 + 4 + 9 + 2.
         let one = Snapshot { workers: 1, ..s };
-        assert_eq!(remaining_s(&one), Some(5.0 + 4.0 + 9.0 + 2.0));
+        assert_eq!(remaining_s(&one), Some(20.0));
+    }
+
+    #[test]
+    fn a_long_node_holds_back_only_what_reads_it() {
+        // 0 (long, 10 s) and 1 (short, 5 s) start together; 2 (short) reads
+        // 1 and runs while 0 still computes: 10 s in all. A model of waves
+        // (2 waiting for the whole first wave) would say 15 s.
+        let s = Snapshot {
+            finished: vec![done("long", Some(10.0)), done("short", Some(5.0))],
+            queued: vec![
+                queued("long", 0, &[]),
+                queued("short", 1, &[]),
+                queued("short", 2, &[1]),
+            ],
+            workers: 2,
+            ..Default::default()
+        };
+        assert_eq!(remaining_s(&s), Some(10.0));
+        // Reading the long node instead, it waits for it: 15 s.
+        let mut chained = s.clone();
+        chained.queued[2].inputs = vec![0];
+        assert_eq!(remaining_s(&chained), Some(15.0));
+        // An input that is done (not running or queued) holds nothing back.
+        let mut done_input = s.clone();
+        done_input.queued[2].inputs = vec![7];
+        assert_eq!(remaining_s(&done_input), Some(10.0));
     }
 
     #[test]

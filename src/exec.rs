@@ -635,10 +635,8 @@ pub fn widest_wave(plan: &Plan, wanted: &BTreeSet<usize>) -> usize {
 }
 
 /// The wave of each instance: 0 for an instance reading no other, else one
-/// more than its deepest input's. The ETA's model of the schedule (a wave
-/// starting once the one before it has ended); the executor itself starts
-/// a node as soon as its inputs are done.
-pub fn waves(plan: &Plan) -> Vec<usize> {
+/// more than its deepest input's ([`widest_wave`]).
+fn waves(plan: &Plan) -> Vec<usize> {
     let mut wave = vec![0usize; plan.instances.len()];
     // Plan order is topological: inputs come first.
     for (i, inst) in plan.instances.iter().enumerate() {

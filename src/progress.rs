@@ -83,7 +83,8 @@ enum Node {
 /// What the bars show, shared with the ticker thread.
 struct Board {
     kinds: Vec<&'static str>,
-    waves: Vec<usize>,
+    /// Plan indices each instance reads.
+    inputs: Vec<Vec<usize>>,
     nodes: Vec<Node>,
     workers: usize,
 }
@@ -95,17 +96,21 @@ impl Board {
             ..Default::default()
         };
         for (i, n) in self.nodes.iter().enumerate() {
-            let (kind, wave) = (self.kinds[i], self.waves[i]);
+            let kind = self.kinds[i];
             match n {
                 Node::Outside => {}
-                Node::Queued => s.queued.push(eta::Queued { kind, wave }),
+                Node::Queued => s.queued.push(eta::Queued {
+                    kind,
+                    id: i,
+                    inputs: self.inputs[i].clone(),
+                }),
                 Node::Done(computed_s) => s.finished.push(eta::Finished {
                     kind,
                     computed_s: *computed_s,
                 }),
                 Node::Running(r) => s.running.push(eta::Running {
                     kind,
-                    wave,
+                    id: i,
                     elapsed_s: now.duration_since(r.started).as_secs_f64(),
                     steps: r.count.as_ref().map(|c| eta::Steps {
                         done: c.last().1,
@@ -165,7 +170,7 @@ impl RunProgress {
         top.set_message(eta::eta_text(None));
         let board = Arc::new(Mutex::new(Board {
             kinds: plan.instances.iter().map(|i| i.stage.kind()).collect(),
-            waves: crate::exec::waves(plan),
+            inputs: plan.instances.iter().map(crate::exec::deps).collect(),
             nodes: (0..n)
                 .map(|i| {
                     if wanted.contains(&i) {
@@ -377,10 +382,11 @@ mod tests {
         assert_eq!(s.finished.len(), 2);
         assert!(s.running.is_empty());
         assert_eq!(s.queued.len(), 2);
+        // Each queued `scaled` node reads its `src` node (index 0 or 1).
         assert!(s
             .queued
             .iter()
-            .all(|q| q.kind == "test.scale" && q.wave == 1));
+            .all(|q| q.kind == "test.scale" && q.inputs.len() == 1 && q.inputs[0] < 2));
         assert_eq!(p.top.position(), 2);
         // No `test.scale` node has been computed: no basis yet.
         assert_eq!(p.board().eta_text(), "ETA ?");
