@@ -352,20 +352,52 @@ impl Cache {
     /// Take the entry's exclusive lock, waiting while another thread or
     /// process holds it (see [`EntryLock`]).
     pub fn lock(&self, key: &str) -> std::io::Result<EntryLock> {
+        let path = self.lock_path(key)?;
+        register(&path);
+        EntryLock::take(path)
+    }
+    /// Take the entry's lock, waiting only while another process holds it:
+    /// `None` at once when a lock of this process holds it or waits for it.
+    /// A stage's sub-computation (`crate::memo`) runs on the worker pool,
+    /// which may have started it on a thread whose own unfinished frames hold
+    /// that lock (a worker waiting in a parallel loop runs queued jobs), so
+    /// waiting there could never end.
+    pub fn lock_unless_held_here(&self, key: &str) -> std::io::Result<Option<EntryLock>> {
+        let path = self.lock_path(key)?;
+        {
+            let mut held = HELD.lock().unwrap_or_else(|e| e.into_inner());
+            if held.contains_key(&path) {
+                return Ok(None);
+            }
+            held.insert(path.clone(), 1);
+        }
+        EntryLock::take(path).map(Some)
+    }
+    fn lock_path(&self, key: &str) -> std::io::Result<PathBuf> {
         let (data, _) = self.paths(key);
         let dir = data.parent().unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir)?;
-        let file = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .read(true)
-            .write(true)
-            .open(dir.join(format!("{key}.lock")))?;
-        file.lock()?;
-        // The lock's time says since when this writer runs (see
-        // `sweep_temp_files`).
-        stamp_now(&file)?;
-        Ok(EntryLock { _file: file })
+        Ok(dir.join(format!("{key}.lock")))
+    }
+}
+
+/// The lock files this process's [`EntryLock`]s hold or wait for, with how
+/// many of them each.
+static HELD: std::sync::Mutex<std::collections::BTreeMap<PathBuf, usize>> =
+    std::sync::Mutex::new(std::collections::BTreeMap::new());
+
+fn register(path: &Path) {
+    let mut held = HELD.lock().unwrap_or_else(|e| e.into_inner());
+    *held.entry(path.to_path_buf()).or_default() += 1;
+}
+
+fn unregister(path: &Path) {
+    let mut held = HELD.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(n) = held.get_mut(path) {
+        *n -= 1;
+        if *n == 0 {
+            held.remove(path);
+        }
     }
 }
 
@@ -381,6 +413,40 @@ impl Cache {
 #[derive(Debug)]
 pub struct EntryLock {
     _file: std::fs::File,
+    path: PathBuf,
+}
+
+impl EntryLock {
+    /// Open and lock `path`, registered in [`HELD`] by the caller (and
+    /// unregistered here if it fails).
+    fn take(path: PathBuf) -> std::io::Result<EntryLock> {
+        let file = (|| {
+            let file = std::fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .read(true)
+                .write(true)
+                .open(&path)?;
+            file.lock()?;
+            // The lock's time says since when this writer runs (see
+            // `sweep_temp_files`).
+            stamp_now(&file)?;
+            Ok(file)
+        })();
+        match file {
+            Ok(file) => Ok(EntryLock { _file: file, path }),
+            Err(e) => {
+                unregister(&path);
+                Err(e)
+            }
+        }
+    }
+}
+
+impl Drop for EntryLock {
+    fn drop(&mut self) {
+        unregister(&self.path);
+    }
 }
 
 /// Folder of the cache where entries that failed verification are moved.
