@@ -37,6 +37,14 @@ fn static_chain(dir: &std::path::Path) -> std::path::PathBuf {
             nodes.remove(&k);
         }
     }
+    // Nor the presets' overrides of the nodes left out.
+    if let Some(presets) = doc.get_mut("preset").and_then(|p| p.as_table_mut()) {
+        for (_, preset) in presets.iter_mut() {
+            if let Some(over) = preset.get_mut("node").and_then(|n| n.as_table_mut()) {
+                over.retain(|k, _| keep.contains(&k));
+            }
+        }
+    }
     // The static chain does not use the gas pressure axis.
     doc["matrix"]
         .as_table_mut()
