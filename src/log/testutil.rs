@@ -114,11 +114,15 @@ pub const PLAN: [&str; 4] = [
     "big",
 ];
 
+/// The fixture's first time stamp, ns: the run's start (`meta`).
+pub const FIXTURE_NS: u64 = 1_797_000_000_000_000_000;
+
 /// Writes a finished log: 4 planned nodes, the last of them with a series
-/// large enough (`big_rows` rows) to span several chunks.
+/// large enough (`big_rows` rows) to span several chunks. Its time stamps
+/// count up from [`FIXTURE_NS`], so its bytes are the same on every run.
 pub fn write_fixture(dir: &TempDir, big_rows: usize) -> Fixture {
     let path = dir.join("runs/lab-shpb/r1/run.mcap");
-    let mut w = RunLogWriter::create(&path, &meta(&PLAN)).unwrap();
+    let mut w = RunLogWriter::create_at(&path, &meta(&PLAN), FIXTURE_NS).unwrap();
     let len = |p: &Path| std::fs::metadata(p).unwrap().len();
     let after_create = len(&path);
     w.attach_file("data/t1.csv", CSV_T1).unwrap();

@@ -55,6 +55,22 @@ impl RunLogWriter {
     /// [`PIPELINE_ATTACHMENT`] attachment, registers `/nodes`, and flushes.
     /// A file already at `path` is replaced.
     pub fn create(path: &Path, meta: &RunMeta) -> Result<Self, LogError> {
+        Self::create_with_clock(path, meta, Clock::default())
+    }
+
+    /// [`RunLogWriter::create`] with every time stamp counted up from
+    /// `start_ns` instead of read from the wall clock: a log whose bytes
+    /// depend only on what is written (the log tests' fixtures).
+    #[cfg(test)]
+    pub(crate) fn create_at(path: &Path, meta: &RunMeta, start_ns: u64) -> Result<Self, LogError> {
+        let clock = Clock {
+            last: None,
+            fixed_ns: Some(start_ns),
+        };
+        Self::create_with_clock(path, meta, clock)
+    }
+
+    fn create_with_clock(path: &Path, meta: &RunMeta, clock: Clock) -> Result<Self, LogError> {
         let ids = ChannelIds::new(&meta.planned_nodes)?;
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| LogError::io(dir, e))?;
@@ -67,7 +83,7 @@ impl RunLogWriter {
             path: path.to_path_buf(),
             mcap,
             ids,
-            clock: Clock::default(),
+            clock,
             attached: BTreeMap::new(),
             logged: BTreeSet::new(),
             sequences: BTreeMap::new(),
@@ -342,6 +358,9 @@ pub(crate) fn write_options(library: &str) -> WriteOptions {
 #[derive(Debug, Default)]
 struct Clock {
     last: Option<u64>,
+    /// Tests: the wall clock read as this, ns, so the log's bytes do not
+    /// depend on when it is written.
+    fixed_ns: Option<u64>,
 }
 
 impl Clock {
@@ -352,10 +371,12 @@ impl Clock {
 
     /// Reserves `n >= 1` consecutive time stamps and returns the first.
     fn reserve(&mut self, n: u64) -> u64 {
-        let now = SystemTime::now()
-            .duration_since(UNIX_EPOCH)
-            .map(|d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX / 2))
-            .unwrap_or(0);
+        let now = self.fixed_ns.unwrap_or_else(|| {
+            SystemTime::now()
+                .duration_since(UNIX_EPOCH)
+                .map(|d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX / 2))
+                .unwrap_or(0)
+        });
         let first = match self.last {
             Some(l) => now.max(l.saturating_add(1)),
             None => now,
