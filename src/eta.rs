@@ -71,7 +71,7 @@ pub struct Queued<'k> {
     pub id: usize,
     /// The plan indices of the nodes it reads (those neither running nor
     /// queued have ended, or are not part of the run).
-    pub inputs: Vec<usize>,
+    pub inputs: &'k [usize],
 }
 
 /// What is known of a run at one moment.
@@ -188,7 +188,7 @@ pub fn estimate(s: &Snapshot) -> Estimate {
     let mut readers: Vec<Vec<usize>> = vec![Vec::new(); s.queued.len()];
     let mut heap = BinaryHeap::new();
     for (k, q) in s.queued.iter().enumerate() {
-        for j in &q.inputs {
+        for j in q.inputs {
             if let Some(&p) = pos.get(j) {
                 waiting[k] += 1;
                 readers[p].push(k);
@@ -276,12 +276,8 @@ mod tests {
     }
 
     /// Queued node `id` reading `inputs`.
-    fn queued<'k>(kind: &'k str, id: usize, inputs: &[usize]) -> Queued<'k> {
-        Queued {
-            kind,
-            id,
-            inputs: inputs.to_vec(),
-        }
+    fn queued<'k>(kind: &'k str, id: usize, inputs: &'k [usize]) -> Queued<'k> {
+        Queued { kind, id, inputs }
     }
 
     /// Running node 0 with a step counter.
@@ -469,11 +465,11 @@ mod tests {
         assert_eq!(remaining_s(&s), Some(10.0));
         // Reading the long node instead, it waits for it: 15 s.
         let mut chained = s.clone();
-        chained.queued[2].inputs = vec![0];
+        chained.queued[2].inputs = &[0];
         assert_eq!(remaining_s(&chained), Some(15.0));
         // An input that is done (not running or queued) holds nothing back.
         let mut done_input = s.clone();
-        done_input.queued[2].inputs = vec![7];
+        done_input.queued[2].inputs = &[7];
         assert_eq!(remaining_s(&done_input), Some(10.0));
     }
 

@@ -200,10 +200,27 @@ pub fn execute_only(
             dependents[j].push(i);
         }
     }
+    // The instances of each kind a stage runs after, for `Sched::waits`.
+    let mut of_kind: BTreeMap<&'static str, Vec<usize>> = plan
+        .instances
+        .iter()
+        .flat_map(|inst| {
+            inst.stage
+                .runs_after()
+                .iter()
+                .map(|(kind, _)| (*kind, Vec::new()))
+        })
+        .collect();
+    for (i, inst) in plan.instances.iter().enumerate() {
+        if let Some(list) = of_kind.get_mut(inst.stage.kind()) {
+            list.push(i);
+        }
+    }
     let sched = Sched {
         results,
         unfinished_inputs,
         dependents,
+        of_kind,
         held: Vec::new(),
         running: Vec::new(),
         followers: Vec::new(),
@@ -256,6 +273,8 @@ struct Sched {
     unfinished_inputs: Vec<usize>,
     /// Per instance, the instances reading it.
     dependents: Vec<Vec<usize>>,
+    /// The instances of each kind some stage runs after.
+    of_kind: BTreeMap<&'static str, Vec<usize>>,
     /// Ready instances held back by [`Sched::waits`].
     held: Vec<usize>,
     /// Running instances with their cache keys.
@@ -420,12 +439,11 @@ impl Sched {
                 let Some(h) = input_hash(i, name) else {
                     return false;
                 };
-                (0..plan.instances.len()).any(|k| {
-                    k != i
-                        && self.results[k].is_none()
-                        && plan.instances[k].stage.kind() == *kind
-                        && input_hash(k, name) == Some(h)
-                })
+                self.of_kind
+                    .get(kind)
+                    .into_iter()
+                    .flatten()
+                    .any(|&k| k != i && self.results[k].is_none() && input_hash(k, name) == Some(h))
             })
     }
 }

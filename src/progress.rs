@@ -90,7 +90,7 @@ struct Board {
 }
 
 impl Board {
-    fn snapshot(&self, now: Instant) -> Snapshot<'static> {
+    fn snapshot(&self, now: Instant) -> Snapshot<'_> {
         let mut s = Snapshot {
             workers: self.workers,
             ..Default::default()
@@ -102,7 +102,7 @@ impl Board {
                 Node::Queued => s.queued.push(eta::Queued {
                     kind,
                     id: i,
-                    inputs: self.inputs[i].clone(),
+                    inputs: &self.inputs[i],
                 }),
                 Node::Done(computed_s) => s.finished.push(eta::Finished {
                     kind,
@@ -378,15 +378,18 @@ mod tests {
         let src2 = &plan.instances[1].id;
         p.started(src2);
         p.finished(src2, None);
-        let s = p.board().snapshot(Instant::now());
-        assert_eq!(s.finished.len(), 2);
-        assert!(s.running.is_empty());
-        assert_eq!(s.queued.len(), 2);
-        // Each queued `scaled` node reads its `src` node (index 0 or 1).
-        assert!(s
-            .queued
-            .iter()
-            .all(|q| q.kind == "test.scale" && q.inputs.len() == 1 && q.inputs[0] < 2));
+        {
+            let b = p.board();
+            let s = b.snapshot(Instant::now());
+            assert_eq!(s.finished.len(), 2);
+            assert!(s.running.is_empty());
+            assert_eq!(s.queued.len(), 2);
+            // Each queued `scaled` node reads its `src` node (index 0 or 1).
+            assert!(s
+                .queued
+                .iter()
+                .all(|q| q.kind == "test.scale" && q.inputs.len() == 1 && q.inputs[0] < 2));
+        }
         assert_eq!(p.top.position(), 2);
         // No `test.scale` node has been computed: no basis yet.
         assert_eq!(p.board().eta_text(), "ETA ?");
